@@ -1,0 +1,196 @@
+//! The cell list: the periodic box cut into `k × k` square cells of side at
+//! least one disk diameter, so that a disk can only touch disks in its own
+//! cell and the eight around it.
+//!
+//! A disk's cell is changed only by its cell-crossing event, never computed
+//! from its position, so round-off in positions cannot make the list
+//! inconsistent with the event queue.
+
+/// Cells of the periodic box and the disks in each.
+#[derive(Clone, Debug)]
+pub struct CellGrid {
+    /// Cells per side, at least 3.
+    per_side: usize,
+    /// Side of one cell, m.
+    cell_side: f64,
+    /// Box side, m.
+    side: f64,
+    /// Most disks a cell can hold without overlaps beyond 10% of a diameter.
+    capacity: usize,
+    /// `per_side² × (1 + capacity)` words: a count, then the disk indices.
+    slots: Vec<u32>,
+}
+
+impl CellGrid {
+    /// A grid for a box of side `side` (m) and disks of diameter `sigma` (m).
+    /// Cells are made a hair wider than `sigma` so that round-off in a
+    /// position cannot hide a contact two cells away; the box must be at
+    /// least three cells wide.
+    pub fn new(side: f64, sigma: f64) -> Self {
+        let per_side = ((side / (sigma * (1.0 + 1e-9))).floor() as usize).max(1);
+        assert!(
+            per_side >= 3,
+            "box of {side} m holds fewer than 3 cells of {sigma} m"
+        );
+        let cell_side = side / per_side as f64;
+        // Pigeonhole: a square split into k×k sub-squares whose diagonal is
+        // under 0.9 σ holds at most k² disks that overlap by less than 10%.
+        let k = (cell_side * std::f64::consts::SQRT_2 / (0.9 * sigma)).floor() as usize + 1;
+        let capacity = k * k;
+        CellGrid {
+            per_side,
+            cell_side,
+            side,
+            capacity,
+            slots: vec![0; per_side * per_side * (1 + capacity)],
+        }
+    }
+
+    /// Cells per side.
+    pub fn per_side(&self) -> usize {
+        self.per_side
+    }
+
+    /// Side of one cell, m.
+    pub fn cell_side(&self) -> f64 {
+        self.cell_side
+    }
+
+    /// Capacity of one cell.
+    pub fn capacity(&self) -> usize {
+        self.capacity
+    }
+
+    /// Cell coordinates `(cx, cy)` holding the point `(x, y)`; the point is
+    /// wrapped into the box first.
+    pub fn locate(&self, x: f64, y: f64) -> (usize, usize) {
+        let c = |v: f64| {
+            let w = v.rem_euclid(self.side);
+            ((w / self.cell_side) as usize).min(self.per_side - 1)
+        };
+        (c(x), c(y))
+    }
+
+    /// Linear index of cell `(cx, cy)`.
+    #[inline]
+    pub fn index(&self, cx: usize, cy: usize) -> usize {
+        cy * self.per_side + cx
+    }
+
+    /// Coordinates of cell `c`.
+    #[inline]
+    pub fn coords(&self, c: usize) -> (usize, usize) {
+        (c % self.per_side, c / self.per_side)
+    }
+
+    /// Lower and upper boundary along one axis of cell column/row `c`, m.
+    /// The last cell ends exactly at the box side.
+    #[inline]
+    pub fn bounds(&self, c: usize) -> (f64, f64) {
+        let lo = c as f64 * self.cell_side;
+        let hi = if c + 1 == self.per_side {
+            self.side
+        } else {
+            (c + 1) as f64 * self.cell_side
+        };
+        (lo, hi)
+    }
+
+    /// The neighbour of column/row `c` at offset `d ∈ {-1, 0, 1}`, and the
+    /// shift (m) to add to a position in it to bring it next to `c` across
+    /// the periodic boundary.
+    #[inline]
+    pub fn neighbour(&self, c: usize, d: isize) -> (usize, f64) {
+        let k = self.per_side as isize;
+        let n = c as isize + d;
+        if n < 0 {
+            ((n + k) as usize, -self.side)
+        } else if n >= k {
+            ((n - k) as usize, self.side)
+        } else {
+            (n as usize, 0.0)
+        }
+    }
+
+    /// The disks in cell `c`.
+    #[inline]
+    pub fn members(&self, c: usize) -> &[u32] {
+        let base = c * (1 + self.capacity);
+        let count = self.slots[base] as usize;
+        &self.slots[base + 1..base + 1 + count]
+    }
+
+    /// Adds disk `i` to cell `c`. Panics if the cell is full, which only
+    /// disks overlapping by more than 10% of a diameter can cause.
+    #[inline]
+    pub fn insert(&mut self, c: usize, i: u32) {
+        let base = c * (1 + self.capacity);
+        let count = self.slots[base] as usize;
+        assert!(
+            count < self.capacity,
+            "cell {c} already holds {count} disks: disks overlap by more than 10% of a diameter"
+        );
+        self.slots[base + 1 + count] = i;
+        self.slots[base] = count as u32 + 1;
+    }
+
+    /// Removes disk `i` from cell `c`.
+    #[inline]
+    pub fn remove(&mut self, c: usize, i: u32) {
+        let base = c * (1 + self.capacity);
+        let count = self.slots[base] as usize;
+        let members = &mut self.slots[base + 1..base + 1 + count];
+        let k = members
+            .iter()
+            .position(|&m| m == i)
+            .expect("disk missing from its cell");
+        members[k] = members[count - 1];
+        self.slots[base] = count as u32 - 1;
+    }
+
+    /// Number of cells.
+    pub fn len(&self) -> usize {
+        self.per_side * self.per_side
+    }
+
+    /// Whether the grid has no cells (never: at least 3 × 3).
+    pub fn is_empty(&self) -> bool {
+        self.per_side == 0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cells_are_at_least_one_diameter() {
+        for side in [3.01, 3.5, 9.999, 10.0, 317.3] {
+            let g = CellGrid::new(side, 1.0);
+            assert!(g.cell_side() > 1.0);
+            assert!(g.per_side() >= 3);
+            assert!(g.cell_side() < 4.0 / 3.0 + 1e-9 || g.per_side() == 3);
+        }
+    }
+
+    #[test]
+    fn capacity_bounds_disks_in_a_cell() {
+        // cells under sqrt(2) sigma hold at most 4 disks
+        let g = CellGrid::new(10.0, 1.0);
+        assert_eq!(g.capacity(), 4);
+    }
+
+    #[test]
+    fn insert_remove_and_wrap() {
+        let mut g = CellGrid::new(10.0, 1.0);
+        let c = g.index(9, 0);
+        g.insert(c, 5);
+        g.insert(c, 7);
+        g.remove(c, 5);
+        assert_eq!(g.members(c), &[7]);
+        assert_eq!(g.neighbour(9, 1), (0, 10.0));
+        assert_eq!(g.neighbour(0, -1), (9, -10.0));
+        assert_eq!(g.locate(-0.5, 10.2), (9, 0));
+        assert_eq!(g.bounds(9).1, 10.0);
+    }
+}

@@ -1,0 +1,124 @@
+//! Two-disk kinematics: when two free-flying disks touch, and what a
+//! collision with normal restitution does to them.
+
+/// Time until two disks touch, s, or `f64::INFINITY` if they never do.
+///
+/// `dr = r_j - r_i` (m) and `dv = v_j - v_i` (m/s) at the same instant;
+/// `sigma2` is the squared contact distance (diameter², m²). Contact is the
+/// smaller root of `|dr + dv t|² = σ²`, written in the cancellation-free form
+/// `t = c / (-b + sqrt(b² - v² c))` with `b = dr·dv < 0`, `c = |dr|² - σ²`:
+/// both terms of the denominator are positive, so no digits are lost when
+/// the disks are close (`c → 0`), where the textbook `(-b - sqrt(…))/v²`
+/// subtracts nearly equal numbers.
+///
+/// A pair that overlaps (`c ≤ 0`, by round-off) and approaches collides at
+/// once (`t = 0`); a pair that separates (`b ≥ 0`) never collides.
+#[inline(always)]
+pub fn contact_time(dr: [f64; 2], dv: [f64; 2], sigma2: f64) -> f64 {
+    let b = dr[0] * dv[0] + dr[1] * dv[1];
+    if b >= 0.0 {
+        return f64::INFINITY;
+    }
+    let c = dr[0] * dr[0] + dr[1] * dr[1] - sigma2;
+    if c <= 0.0 {
+        return 0.0;
+    }
+    let v2 = dv[0] * dv[0] + dv[1] * dv[1];
+    let d = b * b - v2 * c;
+    if d <= 0.0 {
+        return f64::INFINITY;
+    }
+    c / (-b + d.sqrt())
+}
+
+/// The result of one collision.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Collision {
+    /// Velocity change of disk i, m/s; disk j changes by the opposite.
+    pub dv_i: [f64; 2],
+    /// Normal relative speed `(v_i - v_j)·n` before the collision, m/s
+    /// (negative: approaching).
+    pub normal_speed: f64,
+    /// Centre distance at contact, m.
+    pub distance: f64,
+}
+
+/// Collision of two equal smooth disks with normal restitution `e`.
+///
+/// `dr = r_i - r_j`, `dv = v_i - v_j`. With `n = dr/|dr|` and
+/// `v_n = dv·n`, disk i's momentum changes by `-(m/2)(1 + e) v_n n` and disk
+/// j's by the opposite (PHYSICS-NOTES.md); the kinetic energy drops by
+/// `(m/4)(1 - e²) v_n²`. Disks that are not approaching (`v_n ≥ 0`, a
+/// grazing contact after round-off) exchange no momentum.
+#[inline]
+pub fn collide(dr: [f64; 2], dv: [f64; 2], e: f64) -> Collision {
+    let distance = (dr[0] * dr[0] + dr[1] * dr[1]).sqrt();
+    let n = [dr[0] / distance, dr[1] / distance];
+    let vn = dv[0] * n[0] + dv[1] * n[1];
+    let k = if vn < 0.0 { -0.5 * (1.0 + e) * vn } else { 0.0 };
+    Collision {
+        dv_i: [k * n[0], k * n[1]],
+        normal_speed: vn,
+        distance,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn head_on_contact_time() {
+        // centres 3 apart, closing at 2, diameter 1: contact after 1
+        let t = contact_time([3.0, 0.0], [-2.0, 0.0], 1.0);
+        assert!((t - 1.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn grazing_and_missing_pairs() {
+        assert!(contact_time([3.0, 1.0], [-1.0, 0.0], 1.0).is_infinite());
+        assert!(contact_time([3.0, 0.0], [1.0, 0.0], 1.0).is_infinite());
+        let t = contact_time([3.0, 0.5], [-1.0, 0.0], 1.0);
+        assert!((t - (3.0 - 0.75f64.sqrt())).abs() < 1e-14);
+    }
+
+    #[test]
+    fn overlapping_approaching_pair_collides_at_once() {
+        assert_eq!(contact_time([0.999_999, 0.0], [-1.0, 0.0], 1.0), 0.0);
+        assert!(contact_time([0.999_999, 0.0], [1.0, 0.0], 1.0).is_infinite());
+    }
+
+    #[test]
+    fn near_contact_keeps_relative_precision() {
+        // gap 1e-12 at closing speed 1: the textbook formula loses all digits
+        let gap = 1e-12;
+        let dr = [1.0 + gap, 0.0];
+        let t = contact_time(dr, [-1.0, 0.0], 1.0);
+        let exact = gap;
+        assert!((t / exact - 1.0).abs() < 1e-3, "{t}");
+    }
+
+    #[test]
+    fn collision_conserves_momentum_and_loses_the_right_energy() {
+        let vi = [0.3, -0.2];
+        let vj = [-0.5, 0.1];
+        let dr = [0.6, 0.8];
+        let e = 0.7;
+        let c = collide(dr, [vi[0] - vj[0], vi[1] - vj[1]], e);
+        let vi2 = [vi[0] + c.dv_i[0], vi[1] + c.dv_i[1]];
+        let vj2 = [vj[0] - c.dv_i[0], vj[1] - c.dv_i[1]];
+        for k in 0..2 {
+            assert!((vi[k] + vj[k] - vi2[k] - vj2[k]).abs() < 1e-15);
+        }
+        let ke = |a: [f64; 2], b: [f64; 2]| {
+            0.5 * (a[0] * a[0] + a[1] * a[1] + b[0] * b[0] + b[1] * b[1])
+        };
+        let lost = ke(vi, vj) - ke(vi2, vj2);
+        let expected = 0.25 * (1.0 - e * e) * c.normal_speed * c.normal_speed;
+        assert!((lost - expected).abs() < 1e-15);
+        // normal relative velocity reversed and scaled by e
+        let n = [0.6, 0.8];
+        let vn2 = (vi2[0] - vj2[0]) * n[0] + (vi2[1] - vj2[1]) * n[1];
+        assert!((vn2 + e * c.normal_speed).abs() < 1e-15);
+    }
+}

@@ -1,0 +1,976 @@
+//! The event-driven engine: free flight between events, and four kinds of
+//! event — a collision, a cell crossing, a stale prediction, and a kick of
+//! the driving.
+//!
+//! Design (after Lubachevsky and the textbook `CollisionSystem`, made fast):
+//! - **Delayed states.** Each disk stores its position at its own time `t`;
+//!   a disk is brought to the present only when an event touches it.
+//! - **One queue entry per disk**, keyed by the earlier of its best
+//!   predicted collision and its next cell crossing ([`EventQueue`]).
+//! - **Stale predictions** are recognised in O(1): a prediction records the
+//!   partner's event count, and the partner's count moves on whenever its
+//!   velocity changes. A stale prediction reaching the top of the queue makes
+//!   its disk predict afresh.
+//! - **Cell list** ([`CellGrid`]) with cells of at least one diameter: a full
+//!   prediction scans 3×3 cells; after a cell crossing only the three cells
+//!   that came into reach are scanned, since the disk's velocity did not
+//!   change.
+//! - **Kicks** bring every disk to the present, change all velocities, and
+//!   predict everything again with a half stencil (each pair once).
+//!
+//! Why no collision is missed: a disk's prediction is the minimum over all
+//! disks within reach of its cell neighbourhood, valid until either partner
+//! changes velocity (then the changed disk predicts against all its
+//! neighbours) or leaves the neighbourhood (then the crossing disk scans the
+//! cells that came into reach). Cells are wider than a diameter, so disks
+//! outside the 3×3 neighbourhood cannot touch.
+//!
+//! Failures are detected, not suffered: runaway heating (temperature over a
+//! limit or not finite) and an inelastic collapse that the TC model cannot
+//! stop (the clock advancing more than 10⁶ times slower than the Enskog
+//! collision rate allows) end [`Simulation::advance_to`] with an
+//! [`EngineError`].
+
+use rand::SeedableRng;
+use rand_pcg::Pcg64Mcg;
+use thiserror::Error;
+
+use super::cells::CellGrid;
+use super::contact::{collide, contact_time};
+use super::driving::Driving;
+use super::queue::EventQueue;
+use super::theory::MeanField;
+
+/// Events the collapse detector looks back over.
+const COLLAPSE_WINDOW: u64 = 100_000;
+/// A collision rate this many times the Enskog rate is taken as a collapse.
+const COLLAPSE_RATE_FACTOR: f64 = 1e6;
+
+/// One disk, as the engine stores it (48 bytes).
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
+pub struct Disk {
+    /// Position at time `t`, m.
+    pub pos: [f64; 2],
+    /// Velocity, m/s.
+    pub vel: [f64; 2],
+    /// Time at which `pos` is valid, s.
+    pub t: f64,
+    /// Number of velocity changes so far (wraps); predictions made with an
+    /// older count are stale.
+    pub events: u32,
+    /// Index of the cell holding the disk.
+    pub cell: u32,
+}
+
+/// A disk's predicted next events.
+#[derive(Clone, Copy, Debug)]
+struct Prediction {
+    /// Absolute time of the earliest predicted collision, s (∞: none).
+    collision: f64,
+    /// Absolute time of the next cell crossing, s (∞: none).
+    crossing: f64,
+    /// Collision partner.
+    partner: u32,
+    /// The partner's event count when the prediction was made.
+    partner_events: u32,
+    /// Axis of the crossing: 0 = x, 1 = y.
+    axis: u8,
+    /// Direction of the crossing along its axis.
+    forward: bool,
+}
+
+impl Prediction {
+    const NONE: Prediction = Prediction {
+        collision: f64::INFINITY,
+        crossing: f64::INFINITY,
+        partner: u32::MAX,
+        partner_events: 0,
+        axis: 0,
+        forward: true,
+    };
+
+    #[inline]
+    fn key(&self) -> f64 {
+        self.collision.min(self.crossing)
+    }
+}
+
+/// Counts of everything the engine did.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+pub struct EventCounts {
+    /// Collisions (each pair collision once).
+    pub collisions: u64,
+    /// Cell crossings.
+    pub cell_crossings: u64,
+    /// Driving events (each kicks every disk).
+    pub kicks: u64,
+    /// Stale predictions that reached the top of the queue and were discarded.
+    pub stale: u64,
+    /// Dissipative collisions the TC model made elastic.
+    pub tc_activations: u64,
+}
+
+/// Running sums for the observables, since the engine was built.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Tallies {
+    /// Event counts.
+    pub counts: EventCounts,
+    /// Kinetic energy lost in collisions, J (`Σ (m/4)(1 - e²) v_n²`).
+    pub dissipated: f64,
+    /// Kinetic energy put in by kicks, J.
+    pub injected: f64,
+    /// Collision virial `Σ |r_ij| (m/2)(1 + e)|v_n|`, J·s (momentum × length).
+    pub virial: f64,
+    /// Time integral of the kinetic energy, J·s.
+    pub energy_time: f64,
+    /// Largest overlap at a collision, m.
+    pub max_overlap: f64,
+}
+
+/// Why a run had to stop.
+#[derive(Clone, Debug, Error, PartialEq)]
+pub enum EngineError {
+    /// The temperature passed its limit or stopped being finite.
+    #[error(
+        "runaway heating at t = {time:.6} s: the temperature T = {temperature:.6e} exceeds the \
+         limit {limit:.3e} (10^4 times the larger of the starting and mean-field temperatures) \
+         or is not finite; the driving puts in energy faster than the collisions can remove it"
+    )]
+    RunawayHeating {
+        /// Simulated time, s.
+        time: f64,
+        /// Temperature (paper's units).
+        temperature: f64,
+        /// The limit it crossed.
+        limit: f64,
+    },
+    /// The driving has no stable steady state (δ ≥ 3/2).
+    #[error(
+        "runaway heating: the driving exponent delta = {delta} is at or above 3/2, where Eq. (3) \
+         has no stable steady state — the heating H_dr T^delta outgrows the collisional loss \
+         G_r A T^(3/2), so T either grows without bound or collapses; use delta < 1.5"
+    )]
+    UnstableDriving {
+        /// The driving exponent.
+        delta: f64,
+    },
+    /// Collisions pile up without the clock advancing.
+    #[error(
+        "inelastic collapse at t = {time:.9} s: {events} events advanced the clock by only \
+         {elapsed:.3e} s, more than 10^6 times faster than the Enskog collision rate at \
+         T = {temperature:.3e} allows; the TC model (t_c = {t_c:e} s) did not stop it — \
+         raise t_c (--t-c, 1e-5 is a good start) or the restitution"
+    )]
+    InelasticCollapse {
+        /// Simulated time, s.
+        time: f64,
+        /// Events in the window.
+        events: u64,
+        /// Time those events took, s.
+        elapsed: f64,
+        /// Temperature at detection (paper's units).
+        temperature: f64,
+        /// TC-model duration in force, s.
+        t_c: f64,
+    },
+}
+
+/// Geometry and units of a simulation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Geometry {
+    /// Box side L, m.
+    pub side: f64,
+    /// Disk radius a, m.
+    pub radius: f64,
+    /// Disk mass m, kg.
+    pub mass: f64,
+    /// Reference speed v_r, m/s (unit of temperature `m v_r²`).
+    pub v_r: f64,
+}
+
+/// The event-driven simulation of N smooth inelastic hard disks in a
+/// periodic square box.
+#[derive(Clone, Debug)]
+pub struct Simulation {
+    geometry: Geometry,
+    sigma2: f64,
+    disks: Vec<Disk>,
+    predictions: Vec<Prediction>,
+    /// TC model: time of each disk's last collision, s.
+    last_collision: Vec<f64>,
+    cells: CellGrid,
+    queue: EventQueue,
+    restitution: f64,
+    t_c: f64,
+    driving: Option<Driving>,
+    kick_origin: f64,
+    kicks_since_origin: u64,
+    next_kick: f64,
+    time: f64,
+    rng: Pcg64Mcg,
+    /// Kinetic energy, J, kept up to date event by event.
+    kinetic: f64,
+    energy_clock: f64,
+    tallies: Tallies,
+    runaway_limit: f64,
+    /// `G_r / 2`: Enskog collision frequency per sqrt(T), s⁻¹.
+    enskog_coefficient: f64,
+    watch_events: u64,
+    watch_start: f64,
+    kick_buffer: Vec<[f64; 2]>,
+}
+
+impl Simulation {
+    /// A simulation of disks at `positions` (m, inside the box) with
+    /// `velocities` (m/s) at time 0, elastic and undriven until told
+    /// otherwise. `rng` drives the kicks.
+    ///
+    /// Panics if the slices differ in length, fewer than two disks are given
+    /// or the box is under three diameters wide ([`Params::validate`]
+    /// rejects such input first).
+    ///
+    /// [`Params::validate`]: super::params::Params::validate
+    pub fn new(
+        geometry: Geometry,
+        positions: &[[f64; 2]],
+        velocities: &[[f64; 2]],
+        rng: Pcg64Mcg,
+    ) -> Self {
+        assert_eq!(positions.len(), velocities.len());
+        let n = positions.len();
+        assert!(n >= 2, "need at least two disks");
+        let sigma = 2.0 * geometry.radius;
+        let mut cells = CellGrid::new(geometry.side, sigma);
+        let disks: Vec<Disk> = positions
+            .iter()
+            .zip(velocities)
+            .enumerate()
+            .map(|(i, (p, v))| {
+                let pos = [
+                    p[0].rem_euclid(geometry.side),
+                    p[1].rem_euclid(geometry.side),
+                ];
+                let (cx, cy) = cells.locate(pos[0], pos[1]);
+                let cell = cells.index(cx, cy);
+                cells.insert(cell, i as u32);
+                Disk {
+                    pos,
+                    vel: *v,
+                    t: 0.0,
+                    events: 0,
+                    cell: cell as u32,
+                }
+            })
+            .collect();
+        let nu = n as f64 * std::f64::consts::PI * geometry.radius * geometry.radius
+            / (geometry.side * geometry.side);
+        let enskog_coefficient =
+            MeanField::new(nu, geometry.radius, geometry.v_r, 1.0, 0.0, 0.0).g_r / 2.0;
+        let mut sim = Simulation {
+            geometry,
+            sigma2: sigma * sigma,
+            predictions: vec![Prediction::NONE; n],
+            last_collision: vec![f64::NEG_INFINITY; n],
+            cells,
+            queue: EventQueue::default(),
+            restitution: 1.0,
+            t_c: 0.0,
+            driving: None,
+            kick_origin: 0.0,
+            kicks_since_origin: 0,
+            next_kick: f64::INFINITY,
+            time: 0.0,
+            rng,
+            kinetic: 0.0,
+            energy_clock: 0.0,
+            tallies: Tallies::default(),
+            runaway_limit: f64::INFINITY,
+            enskog_coefficient,
+            watch_events: 0,
+            watch_start: 0.0,
+            kick_buffer: Vec::with_capacity(n),
+            disks,
+        };
+        sim.kinetic = sim.kinetic_energy();
+        sim.predict_all();
+        sim
+    }
+
+    /// A simulation seeded from an integer (convenience for tests and tools).
+    pub fn with_seed(
+        geometry: Geometry,
+        positions: &[[f64; 2]],
+        velocities: &[[f64; 2]],
+        seed: u64,
+    ) -> Self {
+        Self::new(
+            geometry,
+            positions,
+            velocities,
+            Pcg64Mcg::seed_from_u64(seed),
+        )
+    }
+
+    // ----- settings -------------------------------------------------------
+
+    /// Sets the normal restitution r ∈ [0, 1]; takes effect at the next collision.
+    pub fn set_restitution(&mut self, r: f64) {
+        assert!((0.0..=1.0).contains(&r), "restitution {r} outside [0, 1]");
+        self.restitution = r;
+    }
+
+    /// Sets the TC-model duration t_c ≥ 0, s (0: off).
+    pub fn set_tc_duration(&mut self, t_c: f64) {
+        assert!(t_c >= 0.0, "t_c {t_c} negative");
+        self.t_c = t_c;
+    }
+
+    /// Sets (or with `None` removes) the driving; the next kick comes one
+    /// period from now.
+    pub fn set_driving(&mut self, driving: Option<Driving>) {
+        self.driving = driving;
+        self.kick_origin = self.time;
+        self.kicks_since_origin = 0;
+        self.next_kick = match driving {
+            Some(d) => self.time + d.period,
+            None => f64::INFINITY,
+        };
+    }
+
+    /// Sets the temperature above which the run stops as runaway heating.
+    pub fn set_runaway_limit(&mut self, limit: f64) {
+        self.runaway_limit = limit;
+    }
+
+    /// Brings every disk to the present and restarts the clock at 0
+    /// (the moment dissipation and driving switch on). The driving, if any,
+    /// restarts with it; TC stamps keep their age.
+    pub fn restart_clock(&mut self) {
+        self.sync_all();
+        let now = self.time;
+        for d in &mut self.disks {
+            d.t = 0.0;
+        }
+        for s in &mut self.last_collision {
+            *s -= now;
+        }
+        self.time = 0.0;
+        self.energy_clock = 0.0;
+        self.watch_start = 0.0;
+        self.watch_events = 0;
+        self.set_driving(self.driving);
+        self.predict_all();
+    }
+
+    // ----- state ------------------------------------------------------------
+
+    /// Number of disks.
+    pub fn len(&self) -> usize {
+        self.disks.len()
+    }
+
+    /// Whether there are no disks (never: at least two).
+    pub fn is_empty(&self) -> bool {
+        self.disks.is_empty()
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Geometry and units.
+    pub fn geometry(&self) -> Geometry {
+        self.geometry
+    }
+
+    /// Cells per box side.
+    pub fn cells_per_side(&self) -> usize {
+        self.cells.per_side()
+    }
+
+    /// Current restitution.
+    pub fn restitution(&self) -> f64 {
+        self.restitution
+    }
+
+    /// Current TC duration, s.
+    pub fn tc_duration(&self) -> f64 {
+        self.t_c
+    }
+
+    /// Current driving.
+    pub fn driving(&self) -> Option<Driving> {
+        self.driving
+    }
+
+    /// The disks as stored (positions at their own times).
+    pub fn disks(&self) -> &[Disk] {
+        &self.disks
+    }
+
+    /// Positions at the present, wrapped into the box, m.
+    pub fn positions(&self) -> Vec<[f64; 2]> {
+        let l = self.geometry.side;
+        self.disks
+            .iter()
+            .map(|d| {
+                let dt = self.time - d.t;
+                [
+                    (d.pos[0] + d.vel[0] * dt).rem_euclid(l),
+                    (d.pos[1] + d.vel[1] * dt).rem_euclid(l),
+                ]
+            })
+            .collect()
+    }
+
+    /// Velocities, m/s.
+    pub fn velocities(&self) -> Vec<[f64; 2]> {
+        self.disks.iter().map(|d| d.vel).collect()
+    }
+
+    /// Kinetic energy `E = (m/2) Σ v²`, summed afresh, J.
+    pub fn kinetic_energy(&self) -> f64 {
+        0.5 * self.geometry.mass
+            * self
+                .disks
+                .iter()
+                .map(|d| d.vel[0] * d.vel[0] + d.vel[1] * d.vel[1])
+                .sum::<f64>()
+    }
+
+    /// Temperature `T = E / (N m v_r²)` (paper's units), summed afresh.
+    pub fn temperature(&self) -> f64 {
+        self.kinetic_energy() / self.energy_unit()
+    }
+
+    /// `N m v_r²`, J: the energy of temperature 1.
+    pub fn energy_unit(&self) -> f64 {
+        self.disks.len() as f64 * self.geometry.mass * self.geometry.v_r * self.geometry.v_r
+    }
+
+    /// Total momentum `m Σ v`, kg·m/s.
+    pub fn momentum(&self) -> [f64; 2] {
+        let s = self
+            .disks
+            .iter()
+            .fold([0.0, 0.0], |a, d| [a[0] + d.vel[0], a[1] + d.vel[1]]);
+        [s[0] * self.geometry.mass, s[1] * self.geometry.mass]
+    }
+
+    /// Running sums up to the present.
+    pub fn tallies(&self) -> Tallies {
+        let mut t = self.tallies;
+        t.energy_time += self.kinetic * (self.time - self.energy_clock);
+        t
+    }
+
+    /// Smallest centre distance over all touching-range pairs at the
+    /// present, in diameters (1 or more when no disks overlap). O(N).
+    pub fn min_pair_distance(&self) -> f64 {
+        let pos = self.positions();
+        let l = self.geometry.side;
+        let mut best = f64::INFINITY;
+        for (i, d) in self.disks.iter().enumerate() {
+            let (cx, cy) = self.cells.coords(d.cell as usize);
+            for oy in -1..=1 {
+                let (ny, _) = self.cells.neighbour(cy, oy);
+                for ox in -1..=1 {
+                    let (nx, _) = self.cells.neighbour(cx, ox);
+                    for &k in self.cells.members(self.cells.index(nx, ny)) {
+                        let k = k as usize;
+                        if k <= i {
+                            continue;
+                        }
+                        let mut dx = (pos[i][0] - pos[k][0]).abs();
+                        let mut dy = (pos[i][1] - pos[k][1]).abs();
+                        dx = dx.min(l - dx);
+                        dy = dy.min(l - dy);
+                        best = best.min(dx * dx + dy * dy);
+                    }
+                }
+            }
+        }
+        best.sqrt() / (2.0 * self.geometry.radius)
+    }
+
+    // ----- the event loop --------------------------------------------------
+
+    /// Processes every event up to and including time `t_stop` (s) and sets
+    /// the clock to `t_stop`.
+    pub fn advance_to(&mut self, t_stop: f64) -> Result<(), EngineError> {
+        if let Some(d) = self.driving
+            && d.delta >= 1.5
+        {
+            return Err(EngineError::UnstableDriving { delta: d.delta });
+        }
+        loop {
+            let (t_event, i) = self.queue.peek();
+            if self.next_kick < t_event {
+                if self.next_kick > t_stop {
+                    break;
+                }
+                self.kick(self.next_kick)?;
+            } else {
+                if t_event > t_stop {
+                    break;
+                }
+                self.time = t_event;
+                self.disk_event(i);
+                self.watch_for_collapse()?;
+            }
+        }
+        if t_stop > self.time {
+            self.time = t_stop;
+        }
+        self.check_temperature()
+    }
+
+    /// The event at the top of the queue, for disk `i`, at the present.
+    #[inline]
+    fn disk_event(&mut self, i: usize) {
+        let p = self.predictions[i];
+        if p.collision <= p.crossing {
+            let j = p.partner as usize;
+            if self.disks[j].events == p.partner_events {
+                self.collision(i, j);
+            } else {
+                self.tallies.counts.stale += 1;
+                self.sync(i);
+                self.predict(i);
+            }
+        } else {
+            self.cell_crossing(i, p);
+        }
+    }
+
+    /// Collision of disks `i` and `j` at the present.
+    fn collision(&mut self, i: usize, j: usize) {
+        let now = self.time;
+        self.sync(i);
+        self.sync(j);
+        let (pi, pj) = (self.disks[i], self.disks[j]);
+        let l = self.geometry.side;
+        let mut dr = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
+        for c in &mut dr {
+            if *c > 0.5 * l {
+                *c -= l;
+            } else if *c < -0.5 * l {
+                *c += l;
+            }
+        }
+        let dv = [pi.vel[0] - pj.vel[0], pi.vel[1] - pj.vel[1]];
+        let tc = now - self.last_collision[i] < self.t_c || now - self.last_collision[j] < self.t_c;
+        let e = if tc { 1.0 } else { self.restitution };
+        if tc && self.restitution < 1.0 {
+            self.tallies.counts.tc_activations += 1;
+        }
+        let c = collide(dr, dv, e);
+        {
+            let a = &mut self.disks[i];
+            a.vel[0] += c.dv_i[0];
+            a.vel[1] += c.dv_i[1];
+            a.events = a.events.wrapping_add(1);
+        }
+        {
+            let b = &mut self.disks[j];
+            b.vel[0] -= c.dv_i[0];
+            b.vel[1] -= c.dv_i[1];
+            b.events = b.events.wrapping_add(1);
+        }
+        self.last_collision[i] = now;
+        self.last_collision[j] = now;
+        let m = self.geometry.mass;
+        if c.normal_speed < 0.0 {
+            let loss = 0.25 * m * (1.0 - e * e) * c.normal_speed * c.normal_speed;
+            self.account_energy();
+            self.kinetic -= loss;
+            self.tallies.dissipated += loss;
+            self.tallies.virial += c.distance * 0.5 * m * (1.0 + e) * (-c.normal_speed);
+        }
+        let overlap = 2.0 * self.geometry.radius - c.distance;
+        if overlap > self.tallies.max_overlap {
+            self.tallies.max_overlap = overlap;
+        }
+        self.tallies.counts.collisions += 1;
+        self.predict(i);
+        self.predict(j);
+    }
+
+    /// Disk `i` leaves its cell at the present.
+    fn cell_crossing(&mut self, i: usize, p: Prediction) {
+        self.sync(i);
+        let k = self.cells.per_side();
+        let l = self.geometry.side;
+        let d = &mut self.disks[i];
+        let old = d.cell as usize;
+        let (mut cx, mut cy) = self.cells.coords(old);
+        let axis = p.axis as usize;
+        let c = if axis == 0 { &mut cx } else { &mut cy };
+        if p.forward {
+            if *c + 1 == k {
+                *c = 0;
+                d.pos[axis] -= l;
+            } else {
+                *c += 1;
+            }
+        } else if *c == 0 {
+            *c = k - 1;
+            d.pos[axis] += l;
+        } else {
+            *c -= 1;
+        }
+        let new = self.cells.index(cx, cy);
+        d.cell = new as u32;
+        self.cells.remove(old, i as u32);
+        self.cells.insert(new, i as u32);
+        self.tallies.counts.cell_crossings += 1;
+
+        let partner_valid =
+            p.collision.is_finite() && self.disks[p.partner as usize].events == p.partner_events;
+        if p.collision.is_finite() && !partner_valid {
+            self.predict(i);
+            return;
+        }
+        // Same velocity: only the row or column that came into reach is new.
+        let me = self.disks[i];
+        let mut best = (p.collision - self.time, p.partner);
+        let step = if p.forward { 1 } else { -1 };
+        if axis == 0 {
+            let (nx, sx) = self.cells.neighbour(cx, step);
+            for oy in -1..=1 {
+                let (ny, sy) = self.cells.neighbour(cy, oy);
+                self.scan(i, &me, self.cells.index(nx, ny), [sx, sy], &mut best);
+            }
+        } else {
+            let (ny, sy) = self.cells.neighbour(cy, step);
+            for ox in -1..=1 {
+                let (nx, sx) = self.cells.neighbour(cx, ox);
+                self.scan(i, &me, self.cells.index(nx, ny), [sx, sy], &mut best);
+            }
+        }
+        self.store(i, &me, best);
+    }
+
+    /// One driving event at time `t`.
+    fn kick(&mut self, t: f64) -> Result<(), EngineError> {
+        self.time = t;
+        self.sync_all();
+        let driving = self.driving.expect("kick without driving");
+        let mut buffer = std::mem::take(&mut self.kick_buffer);
+        driving.draw(self.disks.iter().map(|d| d.vel), &mut self.rng, &mut buffer);
+        let mut gained = 0.0;
+        for (d, k) in self.disks.iter_mut().zip(&buffer) {
+            gained += 2.0 * (d.vel[0] * k[0] + d.vel[1] * k[1]) + k[0] * k[0] + k[1] * k[1];
+            d.vel[0] += k[0];
+            d.vel[1] += k[1];
+            d.events = d.events.wrapping_add(1);
+        }
+        self.kick_buffer = buffer;
+        self.account_energy();
+        self.tallies.injected += 0.5 * self.geometry.mass * gained;
+        self.kinetic = self.kinetic_energy();
+        self.tallies.counts.kicks += 1;
+        self.kicks_since_origin += 1;
+        self.next_kick = self.kick_origin + (self.kicks_since_origin + 1) as f64 * driving.period;
+        self.check_temperature()?;
+        self.predict_all();
+        Ok(())
+    }
+
+    // ----- predictions -------------------------------------------------------
+
+    /// Brings disk `i` to the present.
+    #[inline]
+    fn sync(&mut self, i: usize) {
+        let now = self.time;
+        let d = &mut self.disks[i];
+        let dt = now - d.t;
+        d.pos[0] += d.vel[0] * dt;
+        d.pos[1] += d.vel[1] * dt;
+        d.t = now;
+    }
+
+    fn sync_all(&mut self) {
+        let now = self.time;
+        for d in &mut self.disks {
+            let dt = now - d.t;
+            d.pos[0] += d.vel[0] * dt;
+            d.pos[1] += d.vel[1] * dt;
+            d.t = now;
+        }
+    }
+
+    /// Full prediction for disk `i` (at the present) against its 3×3 cells.
+    fn predict(&mut self, i: usize) {
+        let me = self.disks[i];
+        let (cx, cy) = self.cells.coords(me.cell as usize);
+        let mut best = (f64::INFINITY, u32::MAX);
+        for oy in -1..=1 {
+            let (ny, sy) = self.cells.neighbour(cy, oy);
+            for ox in -1..=1 {
+                let (nx, sx) = self.cells.neighbour(cx, ox);
+                self.scan(i, &me, self.cells.index(nx, ny), [sx, sy], &mut best);
+            }
+        }
+        self.store(i, &me, best);
+    }
+
+    /// Earliest contact of disk `i` (state `me`, at the present) with the
+    /// disks of cell `c`, whose positions are shifted by `shift` (m).
+    #[inline(always)]
+    fn scan(&self, i: usize, me: &Disk, c: usize, shift: [f64; 2], best: &mut (f64, u32)) {
+        let now = self.time;
+        for &k in self.cells.members(c) {
+            if k as usize == i {
+                continue;
+            }
+            let o = &self.disks[k as usize];
+            let dt = now - o.t;
+            let dr = [
+                o.pos[0] + o.vel[0] * dt + shift[0] - me.pos[0],
+                o.pos[1] + o.vel[1] * dt + shift[1] - me.pos[1],
+            ];
+            let dv = [o.vel[0] - me.vel[0], o.vel[1] - me.vel[1]];
+            let t = contact_time(dr, dv, self.sigma2);
+            if t < best.0 {
+                *best = (t, k);
+            }
+        }
+    }
+
+    /// Stores disk `i`'s best collision `(delay, partner)` and its next
+    /// crossing, and updates the queue.
+    #[inline]
+    fn store(&mut self, i: usize, me: &Disk, best: (f64, u32)) {
+        let now = self.time;
+        let (crossing, axis, forward) = self.next_crossing(me);
+        let p = if best.0.is_finite() {
+            Prediction {
+                collision: now + best.0,
+                crossing,
+                partner: best.1,
+                partner_events: self.disks[best.1 as usize].events,
+                axis,
+                forward,
+            }
+        } else {
+            Prediction {
+                crossing,
+                axis,
+                forward,
+                ..Prediction::NONE
+            }
+        };
+        self.predictions[i] = p;
+        self.queue.update(i, p.key());
+    }
+
+    /// Absolute time, axis and direction of the next cell crossing of a disk
+    /// at the present.
+    #[inline]
+    fn next_crossing(&self, d: &Disk) -> (f64, u8, bool) {
+        let (cx, cy) = self.cells.coords(d.cell as usize);
+        let along = |c: usize, x: f64, v: f64| -> (f64, bool) {
+            let (lo, hi) = self.cells.bounds(c);
+            if v > 0.0 {
+                (((hi - x) / v).max(0.0), true)
+            } else if v < 0.0 {
+                (((lo - x) / v).max(0.0), false)
+            } else {
+                (f64::INFINITY, true)
+            }
+        };
+        let (tx, fx) = along(cx, d.pos[0], d.vel[0]);
+        let (ty, fy) = along(cy, d.pos[1], d.vel[1]);
+        if tx <= ty {
+            (self.time + tx, 0, fx)
+        } else {
+            (self.time + ty, 1, fy)
+        }
+    }
+
+    /// Predictions for all disks (all at the present), each pair computed
+    /// once over a half stencil of neighbour cells, then the queue rebuilt.
+    fn predict_all(&mut self) {
+        let now = self.time;
+        for i in 0..self.disks.len() {
+            let d = self.disks[i];
+            let (crossing, axis, forward) = self.next_crossing(&d);
+            self.predictions[i] = Prediction {
+                crossing,
+                axis,
+                forward,
+                ..Prediction::NONE
+            };
+        }
+        let k = self.cells.per_side();
+        const HALF: [(isize, isize); 4] = [(1, 0), (1, 1), (0, 1), (-1, 1)];
+        let (cells, disks, predictions) = (&self.cells, &self.disks, &mut self.predictions);
+        let sigma2 = self.sigma2;
+        for cy in 0..k {
+            for cx in 0..k {
+                let c = cells.index(cx, cy);
+                let members = cells.members(c);
+                for (a, &i) in members.iter().enumerate() {
+                    for &j in &members[a + 1..] {
+                        predict_pair(disks, predictions, i, j, [0.0, 0.0], now, sigma2);
+                    }
+                }
+                for (ox, oy) in HALF {
+                    let (nx, sx) = cells.neighbour(cx, ox);
+                    let (ny, sy) = cells.neighbour(cy, oy);
+                    let other = cells.members(cells.index(nx, ny));
+                    for &i in members {
+                        for &j in other {
+                            predict_pair(disks, predictions, i, j, [sx, sy], now, sigma2);
+                        }
+                    }
+                }
+            }
+        }
+        let keys: Vec<f64> = self.predictions.iter().map(Prediction::key).collect();
+        self.queue = EventQueue::build(&keys);
+    }
+
+    // ----- bookkeeping and watchdogs ----------------------------------------
+
+    /// Adds the kinetic energy's time integral up to the present.
+    #[inline]
+    fn account_energy(&mut self) {
+        self.tallies.energy_time += self.kinetic * (self.time - self.energy_clock);
+        self.energy_clock = self.time;
+    }
+
+    fn check_temperature(&self) -> Result<(), EngineError> {
+        let t = self.kinetic / self.energy_unit();
+        if t.is_finite() && t <= self.runaway_limit {
+            Ok(())
+        } else {
+            Err(EngineError::RunawayHeating {
+                time: self.time,
+                temperature: t,
+                limit: self.runaway_limit,
+            })
+        }
+    }
+
+    #[inline]
+    fn watch_for_collapse(&mut self) -> Result<(), EngineError> {
+        self.watch_events += 1;
+        if self.watch_events < COLLAPSE_WINDOW {
+            return Ok(());
+        }
+        let elapsed = self.time - self.watch_start;
+        let temperature = self.kinetic / self.energy_unit();
+        let omega = self.enskog_coefficient * temperature.max(0.0).sqrt();
+        let n = self.disks.len() as f64;
+        // Enskog time between collisions of the whole gas: 2 / (N ω).
+        let expected = COLLAPSE_WINDOW as f64 * 2.0 / (n * omega);
+        let events = self.watch_events;
+        self.watch_events = 0;
+        self.watch_start = self.time;
+        if omega > 0.0 && elapsed * COLLAPSE_RATE_FACTOR < expected {
+            return Err(EngineError::InelasticCollapse {
+                time: self.time,
+                events,
+                elapsed,
+                temperature,
+                t_c: self.t_c,
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Contact of disks `i` and `j` (both at the present `now`; `j` shifted by
+/// `shift`), offered to both disks' predictions.
+#[inline]
+fn predict_pair(
+    disks: &[Disk],
+    predictions: &mut [Prediction],
+    i: u32,
+    j: u32,
+    shift: [f64; 2],
+    now: f64,
+    sigma2: f64,
+) {
+    let (a, b) = (&disks[i as usize], &disks[j as usize]);
+    let dr = [
+        b.pos[0] + shift[0] - a.pos[0],
+        b.pos[1] + shift[1] - a.pos[1],
+    ];
+    let dv = [b.vel[0] - a.vel[0], b.vel[1] - a.vel[1]];
+    let dt = contact_time(dr, dv, sigma2);
+    if dt.is_finite() {
+        let t = now + dt;
+        let pa = &mut predictions[i as usize];
+        if t < pa.collision {
+            pa.collision = t;
+            pa.partner = j;
+            pa.partner_events = b.events;
+        }
+        let pb = &mut predictions[j as usize];
+        if t < pb.collision {
+            pb.collision = t;
+            pb.partner = i;
+            pb.partner_events = a.events;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn two_disks(v: f64) -> Simulation {
+        let g = Geometry {
+            side: 10.0,
+            radius: 0.5,
+            mass: 1.0,
+            v_r: 1.0,
+        };
+        Simulation::with_seed(g, &[[2.0, 5.0], [5.0, 5.0]], &[[v, 0.0], [-v, 0.0]], 1)
+    }
+
+    #[test]
+    fn head_on_collision_reverses_velocities() {
+        let mut s = two_disks(1.0);
+        s.advance_to(1.5).unwrap();
+        // contact when the gap of 2 closes at speed 2: t = 1
+        assert_eq!(s.tallies().counts.collisions, 1);
+        let v = s.velocities();
+        assert!((v[0][0] + 1.0).abs() < 1e-15 && (v[1][0] - 1.0).abs() < 1e-15);
+        let p = s.positions();
+        assert!((p[0][0] - 1.5).abs() < 1e-12, "{:?}", p);
+    }
+
+    #[test]
+    fn inelastic_pair_loses_the_predicted_energy() {
+        let mut s = two_disks(1.0);
+        s.set_restitution(0.5);
+        let e0 = s.kinetic_energy();
+        s.advance_to(1.5).unwrap();
+        let lost = e0 - s.kinetic_energy();
+        // (m/4)(1 - e^2) v_n^2 with v_n = 2
+        assert!((lost - 0.25 * 0.75 * 4.0).abs() < 1e-14);
+        assert!((s.tallies().dissipated - lost).abs() < 1e-14);
+    }
+
+    #[test]
+    fn periodic_collision_across_the_boundary() {
+        let g = Geometry {
+            side: 10.0,
+            radius: 0.5,
+            mass: 1.0,
+            v_r: 1.0,
+        };
+        // disks at x = 0.6 and 9.4 are 1.2 apart through the boundary
+        let mut s =
+            Simulation::with_seed(g, &[[0.6, 5.0], [9.4, 5.0]], &[[-0.1, 0.0], [0.1, 0.0]], 1);
+        s.advance_to(2.0).unwrap();
+        assert_eq!(s.tallies().counts.collisions, 1);
+        assert!(s.velocities()[0][0] > 0.0);
+    }
+}

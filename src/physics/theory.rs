@@ -1,0 +1,297 @@
+//! Mean-field (MF) theory of the driven granular gas, Eqs. (2)–(4) of the paper.
+//!
+//! Units follow the paper: the dimensionless temperature is
+//! `T = E / (N T_r)` with `T_r = m v_r^2` (so `T` is the kinetic temperature
+//! `k T_kin = E / N` of the 2D gas measured in units of `m v_r^2`), times are
+//! in seconds, rates in s⁻¹.
+//!
+//! Eq. (3): `dT/dt = -G_r A T^{3/2} + H_dr T^δ`, with
+//! `A = (1 - r²)/4` and `G_r = 8 a n sqrt(π T_r / m) g(ν) = 8 a n v_r sqrt(π) g(ν)`.
+//!
+//! Consistency check of the factors (not in the paper, derived here): for
+//! elastic disks of diameter `σ = 2a` at kinetic temperature `kT`, the Enskog
+//! collision frequency per disk is `ω = 2 n σ g sqrt(π kT/m)` (the swept width
+//! of a disk is `2σ`), and a collision removes on average
+//! `(1 - r²) kT` of energy, shared over the two partners, so
+//! `d(kT)/dt = -(ω/2)(1 - r²) kT = -2 A ω kT`. With `kT = T m v_r²` this is
+//! exactly `-G_r A T^{3/2}` with the `G_r` above, and `ω = G_r sqrt(T) / 2`.
+
+use std::f64::consts::PI;
+
+/// Contact value of the pair correlation function of hard disks,
+/// `g(ν) = (1 - 7ν/16) / (1 - ν)²` (Henderson; the paper's reference
+/// [jenkins85b]). Dimensionless.
+pub fn contact_value(nu: f64) -> f64 {
+    (1.0 - 7.0 * nu / 16.0) / ((1.0 - nu) * (1.0 - nu))
+}
+
+/// Compressibility factor `Z = P / (n kT) = 1 + 2 ν g(ν)` of elastic hard
+/// disks with the contact value [`contact_value`] (equal to Henderson's
+/// equation of state `(1 + ν²/8)/(1 - ν)²`).
+pub fn compressibility_factor(nu: f64) -> f64 {
+    1.0 + 2.0 * nu * contact_value(nu)
+}
+
+/// Dissipation coefficient `A = (1 - r²)/4` of Eq. (3). Dimensionless.
+pub fn dissipation_coefficient(r: f64) -> f64 {
+    (1.0 - r * r) / 4.0
+}
+
+/// Exponent `2/(3 - 2δ)` of the MF steady state, Eq. (4), and of the area
+/// fraction scaling `T_mf ∝ [ν g(ν)]^{-2/(3-2δ)}`.
+pub fn steady_state_exponent(delta: f64) -> f64 {
+    2.0 / (3.0 - 2.0 * delta)
+}
+
+/// The inputs of Eq. (3), in the paper's units.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MeanField {
+    /// `G_r` in s⁻¹.
+    pub g_r: f64,
+    /// `A = (1 - r²)/4`, dimensionless.
+    pub a: f64,
+    /// Driving rate `H_dr` in s⁻¹ (0: freely cooling).
+    pub h_dr: f64,
+    /// Driving exponent δ of Eq. (1).
+    pub delta: f64,
+}
+
+impl MeanField {
+    /// Mean-field coefficients of a gas of `n_disks` disks of radius
+    /// `radius` (m) at area fraction `nu`, restitution `r`, reference speed
+    /// `v_r` (m/s), driven with `h_dr` (s⁻¹) and exponent `delta`.
+    pub fn new(nu: f64, radius: f64, v_r: f64, r: f64, h_dr: f64, delta: f64) -> Self {
+        let number_density = nu / (PI * radius * radius);
+        let g_r = 8.0 * radius * number_density * PI.sqrt() * v_r * contact_value(nu);
+        MeanField {
+            g_r,
+            a: dissipation_coefficient(r),
+            h_dr,
+            delta,
+        }
+    }
+
+    /// Right-hand side of Eq. (3), `dT/dt` in s⁻¹.
+    pub fn rate(&self, t: f64) -> f64 {
+        -self.g_r * self.a * t.powf(1.5) + self.h_dr * t.powf(self.delta)
+    }
+
+    /// Whether Eq. (3) has a stable fixed point: driving on, dissipation on,
+    /// and `δ < 3/2`.
+    pub fn has_steady_state(&self) -> bool {
+        self.h_dr > 0.0 && self.a > 0.0 && self.delta < 1.5
+    }
+
+    /// Eq. (4): `T_mf = (H_dr / (G_r A))^{2/(3 - 2δ)}`, or `None` when there
+    /// is no stable steady state (see [`MeanField::has_steady_state`]).
+    pub fn steady_temperature(&self) -> Option<f64> {
+        self.has_steady_state()
+            .then(|| (self.h_dr / (self.g_r * self.a)).powf(steady_state_exponent(self.delta)))
+    }
+
+    /// Enskog collision frequency of elastic disks at temperature `t`,
+    /// `ω = G_r sqrt(T) / 2`, per disk (every collision counted for both
+    /// partners), in s⁻¹. The collision rate of the whole gas is `N ω / 2`.
+    pub fn collision_frequency(&self, t: f64) -> f64 {
+        self.g_r * t.max(0.0).sqrt() / 2.0
+    }
+
+    /// Linear relaxation rate of Eq. (3) around `T_mf`, in s⁻¹:
+    /// `λ = -d(dT/dt)/dT |_{T_mf} = (3/2 - δ) G_r A sqrt(T_mf) = (3 - 2δ) A ω_mf`.
+    ///
+    /// Derivation: `d/dT (-G_r A T^{3/2} + H T^δ) = -(3/2) G_r A T^{1/2} + δ H T^{δ-1}`,
+    /// and at the fixed point `H T^{δ-1} = G_r A T^{1/2}`. The paper writes
+    /// `3Aω + δ H T^{δ-1}`, i.e. `(3 + 2δ) A ω`, with the sign of the driving
+    /// term flipped: that rate never vanishes, although the fixed point loses
+    /// its stability at δ = 3/2. For δ = 1 our rate is `λ = H_dr / 2`
+    /// (the paper: `5 H_dr / 2`); both are independent of `r`.
+    pub fn relaxation_rate(&self) -> Option<f64> {
+        self.steady_temperature()
+            .map(|t| (1.5 - self.delta) * self.g_r * self.a * t.sqrt())
+    }
+
+    /// Haff's law for the freely cooling gas (`H_dr = 0`):
+    /// `T(t) = T0 / (1 + t/τ)²` with `1/τ = G_r A sqrt(T0) / 2`.
+    pub fn haff_temperature(&self, t0: f64, t: f64) -> f64 {
+        let rate = self.g_r * self.a * t0.sqrt() / 2.0;
+        t0 / (1.0 + rate * t).powi(2)
+    }
+
+    /// Solution `T(t)` of Eq. (3) from `T(0) = t0`, at each of the
+    /// (non-decreasing, non-negative) `times`. Integrated in `y = ln T` with an
+    /// adaptive Dormand–Prince 5(4) scheme (relative tolerance 1e-10), which
+    /// keeps `T > 0` and handles δ < 0 (heating singular at `T → 0`).
+    /// Values past a blow-up (T above 1e300) are `f64::INFINITY`.
+    pub fn solve(&self, t0: f64, times: &[f64]) -> Vec<f64> {
+        let f = |y: f64| -> f64 {
+            // dy/dt = (dT/dt)/T
+            -self.g_r * self.a * (0.5 * y).exp() + self.h_dr * ((self.delta - 1.0) * y).exp()
+        };
+        let mut out = Vec::with_capacity(times.len());
+        let mut y = t0.ln();
+        let mut t = 0.0;
+        let mut h = {
+            let scale = f(y).abs().max(1e-300);
+            (1e-3 / scale).min(1.0)
+        };
+        for &target in times {
+            while t < target && y.is_finite() && y < 690.0 {
+                let step = h.min(target - t);
+                let (y_new, err) = dormand_prince_step(&f, y, step);
+                let tol = 1e-10 * (1.0 + y.abs());
+                if err <= tol || step < 1e-14 {
+                    t += step;
+                    y = y_new;
+                }
+                let factor = if err > 0.0 {
+                    0.9 * (tol / err).powf(0.2)
+                } else {
+                    5.0
+                };
+                h = step * factor.clamp(0.2, 5.0);
+            }
+            out.push(if y.is_finite() && y < 690.0 {
+                y.exp()
+            } else {
+                f64::INFINITY
+            });
+        }
+        out
+    }
+}
+
+/// One Dormand–Prince 5(4) step for the autonomous scalar ODE `y' = f(y)`;
+/// returns the 5th-order value and the error estimate.
+fn dormand_prince_step(f: &impl Fn(f64) -> f64, y: f64, h: f64) -> (f64, f64) {
+    let k1 = f(y);
+    let k2 = f(y + h * (k1 / 5.0));
+    let k3 = f(y + h * (3.0 / 40.0 * k1 + 9.0 / 40.0 * k2));
+    let k4 = f(y + h * (44.0 / 45.0 * k1 - 56.0 / 15.0 * k2 + 32.0 / 9.0 * k3));
+    let k5 = f(y + h
+        * (19372.0 / 6561.0 * k1 - 25360.0 / 2187.0 * k2 + 64448.0 / 6561.0 * k3
+            - 212.0 / 729.0 * k4));
+    let k6 = f(y + h
+        * (9017.0 / 3168.0 * k1 - 355.0 / 33.0 * k2 + 46732.0 / 5247.0 * k3 + 49.0 / 176.0 * k4
+            - 5103.0 / 18656.0 * k5));
+    let y5 = y + h
+        * (35.0 / 384.0 * k1 + 500.0 / 1113.0 * k3 + 125.0 / 192.0 * k4 - 2187.0 / 6784.0 * k5
+            + 11.0 / 84.0 * k6);
+    let k7 = f(y5);
+    let y4 = y + h
+        * (5179.0 / 57600.0 * k1 + 7571.0 / 16695.0 * k3 + 393.0 / 640.0 * k4
+            - 92097.0 / 339200.0 * k5
+            + 187.0 / 2100.0 * k6
+            + 1.0 / 40.0 * k7);
+    (y5, (y5 - y4).abs())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn paper(r: f64, delta: f64) -> MeanField {
+        MeanField::new(0.34, 1e-3, 1.0, r, 1.0, delta)
+    }
+
+    #[test]
+    fn paper_check_values() {
+        // PHYSICS-NOTES.md: G_r = 2999 s^-1 (g = 1.9542), T_mf = 0.0367 at
+        // delta = 0, r = 0.9; the paper rounds to 3.1e3, 0.0358, 2.9e2.
+        let mf = paper(0.9, 0.0);
+        assert!((contact_value(0.34) - 1.9542).abs() < 1e-4);
+        assert!((mf.g_r - 2999.0).abs() < 1.0, "G_r = {}", mf.g_r);
+        let t = mf.steady_temperature().unwrap();
+        assert!((t - 0.0367).abs() < 1e-4, "T_mf = {t}");
+        let omega = mf.collision_frequency(t);
+        assert!((omega - 287.0).abs() < 2.0, "omega = {omega}");
+    }
+
+    #[test]
+    fn henderson_equation_of_state() {
+        for nu in [0.1, 0.34, 0.6] {
+            let henderson = (1.0 + nu * nu / 8.0) / ((1.0 - nu) * (1.0 - nu));
+            assert!((compressibility_factor(nu) - henderson).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn no_steady_state_at_or_above_three_halves() {
+        assert!(paper(0.9, 1.5).steady_temperature().is_none());
+        assert!(paper(0.9, 2.0).steady_temperature().is_none());
+        assert!(paper(1.0, 1.0).steady_temperature().is_none());
+        assert!(
+            MeanField::new(0.34, 1e-3, 1.0, 0.9, 0.0, 0.0)
+                .steady_temperature()
+                .is_none()
+        );
+    }
+
+    #[test]
+    fn relaxation_rate_for_delta_one_is_half_h_dr() {
+        for r in [0.3, 0.6, 0.9, 0.99] {
+            let lambda = paper(r, 1.0).relaxation_rate().unwrap();
+            assert!((lambda - 0.5).abs() < 1e-12, "r = {r}: {lambda}");
+        }
+    }
+
+    #[test]
+    fn relaxation_rate_matches_numerical_derivative() {
+        for delta in [-0.5, 0.0, 0.5, 1.2] {
+            let mf = paper(0.8, delta);
+            let t = mf.steady_temperature().unwrap();
+            let h = 1e-6 * t;
+            let slope = (mf.rate(t + h) - mf.rate(t - h)) / (2.0 * h);
+            let lambda = mf.relaxation_rate().unwrap();
+            assert!(
+                (slope + lambda).abs() < 1e-6 * lambda,
+                "{delta}: {slope} {lambda}"
+            );
+        }
+    }
+
+    #[test]
+    fn ode_matches_haff_law() {
+        let mf = MeanField::new(0.34, 1e-3, 1.0, 0.9, 0.0, 0.0);
+        let times: Vec<f64> = (0..50).map(|k| k as f64 * 0.01).collect();
+        let sol = mf.solve(1.0, &times);
+        for (t, s) in times.iter().zip(&sol) {
+            let exact = mf.haff_temperature(1.0, *t);
+            assert!((s / exact - 1.0).abs() < 1e-8, "t = {t}: {s} vs {exact}");
+        }
+    }
+
+    #[test]
+    fn ode_matches_logistic_solution_for_delta_one() {
+        // For delta = 1, u = sqrt(T) obeys du/dt = (H u - G_r A u^2)/2: a
+        // logistic equation with rate H/2 and carrying capacity sqrt(T_mf).
+        let mf = paper(0.9, 1.0);
+        let t_mf = mf.steady_temperature().unwrap();
+        let u_inf = t_mf.sqrt();
+        let t0 = t_mf / 9.0;
+        let u0 = t0.sqrt();
+        let times: Vec<f64> = (0..40).map(|k| k as f64 * 0.5).collect();
+        let sol = mf.solve(t0, &times);
+        for (t, s) in times.iter().zip(&sol) {
+            let u = u_inf / (1.0 + (u_inf / u0 - 1.0) * (-0.5 * mf.h_dr * t).exp());
+            assert!((s / (u * u) - 1.0).abs() < 1e-8, "t = {t}");
+        }
+    }
+
+    #[test]
+    fn ode_reaches_steady_state_for_negative_delta() {
+        let mf = paper(0.5, -0.5);
+        let t_mf = mf.steady_temperature().unwrap();
+        let sol = mf.solve(1e-4, &[10.0]);
+        assert!((sol[0] / t_mf - 1.0).abs() < 1e-8);
+    }
+
+    #[test]
+    fn ode_blow_up_is_infinite_not_nan() {
+        // delta = 2 above the unstable fixed point heats in finite time.
+        let mf = paper(0.9, 2.0);
+        let sol = mf.solve(1e6, &[0.0, 1.0, 100.0]);
+        assert!((sol[0] / 1e6 - 1.0).abs() < 1e-12);
+        assert!(sol[2].is_infinite());
+        assert!(sol.iter().all(|v| !v.is_nan()));
+    }
+}
