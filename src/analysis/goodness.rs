@@ -1,0 +1,106 @@
+//! Goodness of fit: the one-sample Kolmogorov–Smirnov test against a known
+//! distribution, and the normal distribution function it is used with.
+
+/// Complementary error function, fractional error below 1.2e-7 everywhere
+/// (Chebyshev fit of Numerical Recipes' `erfcc`).
+pub fn erfc(x: f64) -> f64 {
+    let z = x.abs();
+    let t = 1.0 / (1.0 + 0.5 * z);
+    let poly = -z * z - 1.265_512_23
+        + t * (1.000_023_68
+            + t * (0.374_091_96
+                + t * (0.096_784_18
+                    + t * (-0.186_288_06
+                        + t * (0.278_868_07
+                            + t * (-1.135_203_98
+                                + t * (1.488_515_87 + t * (-0.822_152_23 + t * 0.170_872_77))))))));
+    let r = t * poly.exp();
+    if x >= 0.0 { r } else { 2.0 - r }
+}
+
+/// Distribution function of the normal law with mean `mu` and standard deviation `sd`.
+pub fn normal_cdf(x: f64, mu: f64, sd: f64) -> f64 {
+    0.5 * erfc(-(x - mu) / (sd * std::f64::consts::SQRT_2))
+}
+
+/// Result of a Kolmogorov–Smirnov test.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct KsTest {
+    /// Largest distance `D` between the empirical and the model distribution function.
+    pub statistic: f64,
+    /// Probability of a distance at least `D` if the samples follow the model.
+    pub p_value: f64,
+    /// Number of samples.
+    pub samples: usize,
+}
+
+/// One-sample KS test of `samples` (sorted in place) against the
+/// distribution function `cdf`. The p-value uses the asymptotic Kolmogorov
+/// distribution with Stephens' small-sample correction
+/// `λ = (√n + 0.12 + 0.11/√n) D`.
+pub fn ks_test(samples: &mut [f64], cdf: impl Fn(f64) -> f64) -> KsTest {
+    samples.sort_by(f64::total_cmp);
+    let n = samples.len();
+    let nf = n as f64;
+    let mut d: f64 = 0.0;
+    for (k, &x) in samples.iter().enumerate() {
+        let f = cdf(x);
+        d = d.max(f - k as f64 / nf).max((k + 1) as f64 / nf - f);
+    }
+    let sn = nf.sqrt();
+    KsTest {
+        statistic: d,
+        p_value: kolmogorov_tail((sn + 0.12 + 0.11 / sn) * d),
+        samples: n,
+    }
+}
+
+/// `Q(λ) = 2 Σ_{k≥1} (-1)^{k-1} exp(-2 k² λ²)`, the tail of the Kolmogorov distribution.
+pub fn kolmogorov_tail(lambda: f64) -> f64 {
+    if lambda < 0.2 {
+        return 1.0;
+    }
+    let mut sum = 0.0;
+    for k in 1..=100 {
+        let kf = k as f64;
+        let term = (-2.0 * kf * kf * lambda * lambda).exp();
+        sum += if k % 2 == 1 { term } else { -term };
+        if term < 1e-16 {
+            break;
+        }
+    }
+    (2.0 * sum).clamp(0.0, 1.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rand_distr::{Distribution, StandardNormal};
+
+    #[test]
+    fn erfc_reference_values() {
+        // erfc(0) = 1, erfc(1) = 0.157299207050285, erfc(-0.5) = 1.520499877813047
+        assert!((erfc(0.0) - 1.0).abs() < 2e-7);
+        assert!((erfc(1.0) / 0.157_299_207_050_285 - 1.0).abs() < 2e-7);
+        assert!((erfc(-0.5) / 1.520_499_877_813_047 - 1.0).abs() < 2e-7);
+    }
+
+    #[test]
+    fn kolmogorov_critical_value() {
+        // the 5% critical value of sqrt(n) D is 1.3581
+        assert!((kolmogorov_tail(1.3581) - 0.05).abs() < 1e-4);
+    }
+
+    #[test]
+    fn ks_accepts_the_true_law_and_rejects_a_wrong_width() {
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(2);
+        let mut x: Vec<f64> = (0..20_000)
+            .map(|_| StandardNormal.sample(&mut rng))
+            .collect();
+        let good = ks_test(&mut x, |v| normal_cdf(v, 0.0, 1.0));
+        assert!(good.p_value > 0.001, "{good:?}");
+        let bad = ks_test(&mut x, |v| normal_cdf(v, 0.0, 1.05));
+        assert!(bad.p_value < 1e-6, "{bad:?}");
+    }
+}
