@@ -1,0 +1,216 @@
+//! `granular-gas bench`: the engine's speed on standard scenes, on one core.
+
+use std::time::Instant;
+
+use clap::Args;
+use serde::Serialize;
+
+use super::Failure;
+use crate::experiment::run::{Progress, equilibrate_and_switch_on, initial_simulation, resolved};
+use crate::physics::params::{Params, Preset};
+use crate::physics::{EventCounts, Simulation};
+
+/// Flags of `granular-gas bench`.
+#[derive(Args, Debug)]
+pub struct BenchArgs {
+    /// Run only this scene (elastic-1089, elastic-11025, elastic-102400, fig1a, homogeneous)
+    #[arg(long, value_name = "NAME")]
+    scene: Option<String>,
+    /// Collisions to time per scene [default: 4000000]
+    #[arg(long, value_name = "COUNT")]
+    collisions: Option<u64>,
+    /// A short run (200000 collisions per scene) to check that the bench works
+    #[arg(long)]
+    quick: bool,
+    /// Print the results as JSON
+    #[arg(long)]
+    json: bool,
+}
+
+/// One scene's measured speed.
+#[derive(Debug, Serialize)]
+struct SceneResult {
+    scene: String,
+    n: usize,
+    collisions: u64,
+    simulated_s: f64,
+    wall_s: f64,
+    collisions_per_s: f64,
+    ns_per_collision: f64,
+    /// Per collision: cell crossings, stale predictions, kicks × N (disks kicked).
+    crossings_per_collision: f64,
+    stale_per_collision: f64,
+    kicked_disks_per_collision: f64,
+    events: EventCounts,
+}
+
+struct Scene {
+    name: &'static str,
+    params: Params,
+    /// Simulated warm-up after switch-on before timing, s.
+    warm_up: f64,
+}
+
+fn scenes() -> Vec<Scene> {
+    let elastic = |n: usize| Params {
+        n,
+        r: 1.0,
+        h_dr: 0.0,
+        t0: Some(1.0),
+        ..Params::default()
+    };
+    vec![
+        Scene {
+            name: "elastic-1089",
+            params: elastic(1089),
+            warm_up: 0.0,
+        },
+        Scene {
+            name: "elastic-11025",
+            params: elastic(11025),
+            warm_up: 0.0,
+        },
+        Scene {
+            name: "elastic-102400",
+            params: elastic(102_400),
+            warm_up: 0.0,
+        },
+        Scene {
+            name: "fig1a",
+            params: Preset::find("fig1a").expect("preset").params(),
+            warm_up: 2.0,
+        },
+        Scene {
+            name: "homogeneous",
+            params: Preset::find("homogeneous").expect("preset").params(),
+            warm_up: 0.5,
+        },
+    ]
+}
+
+fn measure(scene: &Scene, target: u64) -> Result<SceneResult, Failure> {
+    let params = resolved(&scene.params);
+    let fail =
+        |e: crate::experiment::run::RunError| Failure::Stopped(format!("{}: {e}", scene.name));
+    let (mut sim, _) = initial_simulation(&params).map_err(fail)?;
+    equilibrate_and_switch_on(&mut sim, &params, &mut |_: Progress| {}).map_err(fail)?;
+    sim.advance_to(scene.warm_up).map_err(|e| fail(e.into()))?;
+    let start = sim.tallies();
+    let t_start = sim.time();
+    let clock = Instant::now();
+    advance_collisions(&mut sim, target).map_err(|e| fail(e.into()))?;
+    let wall_s = clock.elapsed().as_secs_f64();
+    let end = sim.tallies();
+    let collisions = end.counts.collisions - start.counts.collisions;
+    let c = collisions.max(1) as f64;
+    let events = EventCounts {
+        collisions,
+        cell_crossings: end.counts.cell_crossings - start.counts.cell_crossings,
+        kicks: end.counts.kicks - start.counts.kicks,
+        stale: end.counts.stale - start.counts.stale,
+        tc_activations: end.counts.tc_activations - start.counts.tc_activations,
+    };
+    Ok(SceneResult {
+        scene: scene.name.to_string(),
+        n: params.n,
+        collisions,
+        simulated_s: sim.time() - t_start,
+        wall_s,
+        collisions_per_s: collisions as f64 / wall_s,
+        ns_per_collision: wall_s * 1e9 / c,
+        crossings_per_collision: events.cell_crossings as f64 / c,
+        stale_per_collision: events.stale as f64 / c,
+        kicked_disks_per_collision: (events.kicks as f64 * params.n as f64) / c,
+        events,
+    })
+}
+
+/// Advances until `target` more collisions have happened, in steps sized
+/// from the collision rate seen so far.
+fn advance_collisions(
+    sim: &mut Simulation,
+    target: u64,
+) -> Result<(), crate::physics::EngineError> {
+    let first = sim.tallies().counts.collisions;
+    let mut step = 1e-4;
+    loop {
+        let before = sim.tallies().counts.collisions;
+        let done = before - first;
+        if done >= target {
+            return Ok(());
+        }
+        let t0 = sim.time();
+        sim.advance_to(t0 + step)?;
+        let got = sim.tallies().counts.collisions - before;
+        let remaining = (target - done) as f64;
+        let rate = got as f64 / step;
+        step = if got > 0 {
+            (remaining.min(200_000.0) / rate).max(1e-6)
+        } else {
+            step * 4.0
+        };
+    }
+}
+
+pub fn bench(a: &BenchArgs) -> Result<(), Failure> {
+    let target = if a.quick {
+        200_000
+    } else {
+        a.collisions.unwrap_or(4_000_000)
+    };
+    let all = scenes();
+    let chosen: Vec<&Scene> = match &a.scene {
+        Some(name) => {
+            let s: Vec<&Scene> = all.iter().filter(|s| s.name == name).collect();
+            if s.is_empty() {
+                let names: Vec<&str> = all.iter().map(|s| s.name).collect();
+                return Err(Failure::Input(format!(
+                    "unknown scene {name:?}; the scenes are: {}",
+                    names.join(", ")
+                )));
+            }
+            s
+        }
+        None => all.iter().collect(),
+    };
+    let mut results = Vec::new();
+    if !a.json {
+        println!(
+            "{:<16}{:>8}{:>12}{:>10}{:>14}{:>10}{:>10}{:>8}{:>10}",
+            "scene",
+            "N",
+            "collisions",
+            "wall s",
+            "collisions/s",
+            "ns/coll",
+            "cross/c",
+            "stale/c",
+            "kicked/c"
+        );
+    }
+    for s in chosen {
+        let r = measure(s, target)?;
+        if !a.json {
+            println!(
+                "{:<16}{:>8}{:>12}{:>10.2}{:>14.3e}{:>10.1}{:>10.3}{:>8.3}{:>10.3}",
+                r.scene,
+                r.n,
+                r.collisions,
+                r.wall_s,
+                r.collisions_per_s,
+                r.ns_per_collision,
+                r.crossings_per_collision,
+                r.stale_per_collision,
+                r.kicked_disks_per_collision
+            );
+        }
+        results.push(r);
+    }
+    if a.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&results).expect("serialises")
+        );
+    }
+    Ok(())
+}

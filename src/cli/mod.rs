@@ -1,0 +1,76 @@
+//! The command line: `granular-gas <subcommand> [flags]`.
+//!
+//! Exit status: 0 success; 2 bad input (a parameter out of range, an unknown
+//! preset, an unwritable or unreadable file); 3 the run stopped on a
+//! detected failure of the physics (runaway heating, inelastic collapse).
+
+pub mod args;
+mod bench;
+mod run;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+pub use args::SimArgs;
+
+/// Event-driven simulation of a 2D granular gas of inelastic hard disks with
+/// multiplicative driving (Cafiero, Luding & Herrmann, PRL 84, 6014 (2000)).
+#[derive(Parser, Debug)]
+#[command(name = "granular-gas", version, about, long_about = None, arg_required_else_help = true)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run one simulation (equilibrate, switch on dissipation and driving,
+    /// measure) and print what it measured
+    Run(Box<run::RunArgs>),
+    /// Measure the engine's speed on standard scenes
+    Bench(bench::BenchArgs),
+    /// List the presets named after the paper's figures
+    Presets,
+}
+
+/// A failure, with the exit status it maps to.
+#[derive(Debug)]
+pub enum Failure {
+    /// Bad input: exit status 2.
+    Input(String),
+    /// The physics stopped the run: exit status 3.
+    Stopped(String),
+}
+
+impl Failure {
+    fn report(&self) -> ExitCode {
+        match self {
+            Failure::Input(m) => {
+                eprintln!("error: {m}");
+                ExitCode::from(2)
+            }
+            Failure::Stopped(m) => {
+                eprintln!("run stopped: {m}");
+                ExitCode::from(3)
+            }
+        }
+    }
+}
+
+/// Parses the command line and runs the subcommand.
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Run(a) => run::run(&a),
+        Command::Bench(a) => bench::bench(&a),
+        Command::Presets => {
+            print!("{}", args::preset_table());
+            Ok(())
+        }
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(f) => f.report(),
+    }
+}

@@ -1,0 +1,210 @@
+//! `granular-gas run`: one measured simulation.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+use std::time::{Duration, Instant};
+
+use clap::Args;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+use super::{Failure, SimArgs};
+use crate::experiment::files::{self, FileError};
+use crate::experiment::run::{self, Progress, Report, RunError};
+
+/// Flags of `granular-gas run`.
+#[derive(Args, Debug)]
+pub struct RunArgs {
+    #[command(flatten)]
+    sim: SimArgs,
+    /// Print one JSON object with every parameter and measurement on stdout
+    #[arg(long)]
+    json: bool,
+    /// Write the temperature trace (columns t,T,collisions,T_mf_ode,T_interval) to this CSV file
+    #[arg(long, value_name = "FILE.csv")]
+    trace: Option<PathBuf>,
+    /// Write the final state (columns x,y,vx,vy in SI units, box side in a header comment) to this CSV file
+    #[arg(long, value_name = "FILE.csv")]
+    dump: Option<PathBuf>,
+    /// Write the steady-state histogram of v_x (columns v_lo,v_hi,count,density) to this CSV file
+    #[arg(long, value_name = "FILE.csv")]
+    hist: Option<PathBuf>,
+}
+
+impl From<FileError> for Failure {
+    fn from(e: FileError) -> Self {
+        Failure::Input(e.to_string())
+    }
+}
+
+impl From<RunError> for Failure {
+    fn from(e: RunError) -> Self {
+        match e {
+            RunError::Engine(e) => Failure::Stopped(e.to_string()),
+            other => Failure::Input(other.to_string()),
+        }
+    }
+}
+
+pub fn run(a: &RunArgs) -> Result<(), Failure> {
+    let params = a.sim.params().map_err(|e| Failure::Input(e.to_string()))?;
+    params
+        .validate()
+        .map_err(|e| Failure::Input(format!("invalid parameter: {e}")))?;
+    let outputs = [&a.trace, &a.dump, &a.hist];
+    for path in outputs.into_iter().flatten() {
+        files::check_writable(path)?;
+    }
+
+    let bar = ProgressBar::with_draw_target(Some(1000), ProgressDrawTarget::hidden());
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{msg} [{bar:30}] {percent}% elapsed {elapsed}, about {eta} left",
+        )
+        .expect("valid template")
+        .progress_chars("=> "),
+    );
+    let started = Instant::now();
+    let show_after = Duration::from_secs(2);
+    let mut shown = false;
+    let t_end = params.t_end;
+    let mut progress = |p: Progress| {
+        if !shown && started.elapsed() > show_after && std::io::stderr().is_terminal() {
+            bar.set_draw_target(ProgressDrawTarget::stderr());
+            shown = true;
+        }
+        let (msg, frac) = match p {
+            Progress::Equilibrating(f) => (format!("equilibrating {:.0}%", 100.0 * f), 0.0),
+            Progress::Running(t) => (format!("t = {t:.3} s of {t_end} s"), t / t_end),
+        };
+        bar.set_message(msg);
+        bar.set_position((frac * 1000.0) as u64);
+    };
+    let out = run::run(&params, &mut progress);
+    bar.finish_and_clear();
+    let out = out?;
+
+    if let Some(p) = &a.trace {
+        files::write_trace(p, &out.trace)?;
+    }
+    if let Some(p) = &a.dump {
+        files::write_dump(p, &out.final_state)?;
+    }
+    if let Some(p) = &a.hist {
+        match &out.histogram {
+            Some(h) => files::write_histogram(p, h)?,
+            None => {
+                return Err(Failure::Input(
+                    "no steady-state window: no histogram to write".into(),
+                ));
+            }
+        }
+    }
+    if a.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&out.report).expect("report serialises")
+        );
+    } else {
+        print!("{}", summary(&out.report, a.sim.preset.as_deref()));
+    }
+    Ok(())
+}
+
+fn opt(v: Option<f64>, prec: usize) -> String {
+    v.map_or_else(|| "n/a".to_string(), |x| format!("{x:.prec$}"))
+}
+
+/// The readable summary of a run.
+fn summary(r: &Report, preset: Option<&str>) -> String {
+    let p = &r.params;
+    let mut s = String::new();
+    s += &format!(
+        "granular-gas run{}: N = {}, nu = {}, r = {}, delta = {}, H_dr = {} 1/s, f_dr = {} 1/s, t_c = {} s, seed {}\n",
+        preset.map(|n| format!(" ({n})")).unwrap_or_default(),
+        p.n,
+        p.nu,
+        p.r,
+        p.delta,
+        p.h_dr,
+        p.f_dr,
+        p.t_c,
+        p.seed
+    );
+    s += &format!(
+        "  box {:.4} m = {:.1} diameters, {} cells per side, {} start at T0 = {:.5}, {:.4} s elastic equilibration\n",
+        r.derived.side,
+        r.derived.side_diameters,
+        r.derived.cells_per_side,
+        r.derived.lattice,
+        p.t0.unwrap_or(f64::NAN),
+        p.t_equil.unwrap_or(f64::NAN)
+    );
+    s += &format!(
+        "  simulated {} s: {} collisions ({} in equilibration), {:.2} s wall, {:.3e} collisions/s\n",
+        r.t_end, r.collisions, r.equilibration_collisions, r.wall_s, r.collisions_per_s
+    );
+    s += &format!(
+        "  averages over t = {:.4} .. {} s ({} samples)\n",
+        r.window.start, r.window.end, r.window.samples
+    );
+    match (r.t_eq, r.t_eq_err) {
+        (Some(t), Some(e)) => {
+            s += &format!("  T_eq = {t:.6e} ± {e:.1e}");
+            if let (Some(mf), Some(ratio)) = (r.t_mf, r.t_ratio) {
+                s += &format!(
+                    "   T_mf = {mf:.6e}   T_eq/T_mf = {ratio:.4} ± {:.4}",
+                    e / mf
+                );
+            }
+            s += "\n";
+            if r.window.blocking.is_some_and(|b| !b.converged) {
+                s += "  (the window is short against the correlation time: the error is a lower bound)\n";
+            }
+        }
+        _ => {
+            s += &format!(
+                "  no steady state (mean T over the window {}); T_mf {}\n",
+                opt(r.t_mean, 6),
+                opt(r.t_mf, 6)
+            );
+        }
+    }
+    s += &format!(
+        "  collision frequency {} 1/s per disk (Enskog at the mean T: {} 1/s)\n",
+        opt(r.omega_measured, 2),
+        opt(r.omega_enskog, 2)
+    );
+    s += &format!(
+        "  Z = P/(n T) = {} (elastic Enskog 1 + 2 nu g = {:.4})\n",
+        opt(r.z, 4),
+        r.derived.z_enskog
+    );
+    let frac = if r.collisions > 0 {
+        100.0 * r.tc_activations as f64 / r.collisions as f64
+    } else {
+        0.0
+    };
+    s += &format!(
+        "  TC model made {} collisions elastic ({frac:.3}%); largest overlap {:.2e} diameters\n",
+        r.tc_activations, r.max_overlap
+    );
+    s += &format!(
+        "  events: {} cell crossings, {} kicks, {} stale predictions discarded\n",
+        r.events.cell_crossings, r.events.kicks, r.events.stale
+    );
+    s += &format!(
+        "  energy: {:.6e} J at switch-on, {:.6e} J at the end, {:.6e} J dissipated, {:.6e} J injected; balance residual {:.1e}\n",
+        r.energy.initial,
+        r.energy.final_,
+        r.energy.dissipated,
+        r.energy.injected,
+        r.energy.relative_residual
+    );
+    if let Some(v) = r.vx {
+        s += &format!(
+            "  v_x: variance {:.4e} m^2/s^2, kurtosis {:.3} (Gaussian: 3)\n",
+            v.variance, v.kurtosis
+        );
+    }
+    s
+}

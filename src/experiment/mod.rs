@@ -1,0 +1,5 @@
+//! Experiments built on the physics core and the analysis layer: the
+//! paper's run protocol with its measurements, and the files they write.
+
+pub mod files;
+pub mod run;
