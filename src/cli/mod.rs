@@ -17,7 +17,13 @@ pub use args::SimArgs;
 /// Event-driven simulation of a 2D granular gas of inelastic hard disks with
 /// multiplicative driving (Cafiero, Luding & Herrmann, PRL 84, 6014 (2000)).
 #[derive(Parser, Debug)]
-#[command(name = "granular-gas", version, about, long_about = None, arg_required_else_help = true)]
+#[command(
+    name = "granular-gas",
+    version,
+    about,
+    long_about = None,
+    arg_required_else_help = true
+)]
 pub struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -27,8 +33,10 @@ pub struct Cli {
 enum Command {
     /// Run one simulation (equilibrate, switch on dissipation and driving,
     /// measure) and print what it measured
+    #[command(allow_negative_numbers = true)]
     Run(Box<run::RunArgs>),
     /// Measure the engine's speed on standard scenes
+    #[command(allow_negative_numbers = true)]
     Bench(bench::BenchArgs),
     /// List the presets named after the paper's figures
     Presets,

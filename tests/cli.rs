@@ -1,0 +1,224 @@
+//! The command line as a user meets it: exit codes, error messages that name
+//! the value and its range, JSON keys, files written whole or not at all.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn granular_gas(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_granular-gas"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A fresh, empty folder for one test.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("granular-gas-cli-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn every_bad_parameter_is_rejected_with_its_name_and_range() {
+    let cases: &[(&[&str], &str, &str)] = &[
+        (&["--r", "1.5"], "--r", "[0, 1]"),
+        (&["--r", "-0.1"], "--r", "[0, 1]"),
+        (&["--nu", "0.95"], "--nu", "0.9069"),
+        (&["--nu", "0.9069"], "--nu", "0.9069"),
+        (&["--nu", "0"], "--nu", "(0,"),
+        (&["--n", "1"], "--n", "[2,"),
+        (&["--a=-1"], "--a", "(0, ∞)"),
+        (&["--m", "0"], "--m", "(0, ∞)"),
+        (&["--t-end", "nan"], "--t-end", "(0, ∞)"),
+        (&["--t-end", "inf"], "--t-end", "(0, ∞)"),
+        (&["--f-dr", "0"], "--f-dr", "(0, ∞)"),
+        (&["--h-dr=-1"], "--h-dr", "[0, ∞)"),
+        (&["--t-c", "NaN"], "--t-c", "[0, ∞)"),
+        (&["--t0", "0"], "--t0", "(0, ∞)"),
+        (&["--v-r", "0"], "--v-r", "(0, ∞)"),
+        (&["--delta", "nan"], "--delta", "finite"),
+        (&["--sample", "100"], "--sample", "(0, t_end"),
+    ];
+    for (args, flag, range) in cases {
+        let mut all = vec!["run", "--preset", "fig3", "--t-end", "0.1"];
+        if args[0].starts_with("--t-end") {
+            all.truncate(3);
+        }
+        all.extend_from_slice(args);
+        let o = granular_gas(&all);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains(flag),
+            "{args:?}: message does not name {flag}: {err}"
+        );
+        assert!(
+            err.contains(range),
+            "{args:?}: message does not give {range}: {err}"
+        );
+        assert!(o.stdout.is_empty(), "{args:?}: printed results");
+    }
+}
+
+#[test]
+fn an_unknown_preset_lists_the_known_ones() {
+    let o = granular_gas(&["run", "--preset", "fig9"]);
+    assert_eq!(o.status.code(), Some(2));
+    let err = stderr(&o);
+    assert!(
+        err.contains("fig1a") && err.contains("homogeneous"),
+        "{err}"
+    );
+}
+
+#[test]
+fn runaway_driving_exits_cleanly_with_its_message() {
+    let o = granular_gas(&["run", "--preset", "fig3", "--delta", "2"]);
+    assert_eq!(o.status.code(), Some(3));
+    let err = stderr(&o);
+    assert!(err.contains("delta = 2") && err.contains("3/2"), "{err}");
+    assert!(o.stdout.is_empty());
+}
+
+#[test]
+fn json_has_every_documented_key_and_files_are_whole() {
+    let dir = scratch("json");
+    let trace = dir.join("trace.csv");
+    let dump = dir.join("dump.csv");
+    let o = granular_gas(&[
+        "run",
+        "--preset",
+        "homogeneous",
+        "--t-end",
+        "0.5",
+        "--json",
+        "--trace",
+        trace.to_str().unwrap(),
+        "--dump",
+        dump.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("one JSON object");
+    for key in [
+        "params",
+        "t_end",
+        "collisions",
+        "wall_s",
+        "collisions_per_s",
+        "t_eq",
+        "t_eq_err",
+        "t_mf",
+        "t_ratio",
+        "omega_measured",
+        "omega_enskog",
+        "z",
+        "tc_activations",
+        "max_overlap",
+    ] {
+        assert!(v.get(key).is_some(), "missing key {key}");
+    }
+    for key in [
+        "n", "nu", "r", "delta", "h_dr", "f_dr", "a", "m", "v_r", "t_c", "seed", "t0",
+    ] {
+        assert!(v["params"].get(key).is_some(), "missing params.{key}");
+    }
+    let trace = std::fs::read_to_string(&trace).unwrap();
+    assert!(
+        trace.starts_with("t,T,collisions,T_mf_ode"),
+        "{}",
+        &trace[..60]
+    );
+    assert_eq!(trace.lines().count(), 1 + 1 + 1000);
+    let dump = std::fs::read_to_string(&dump).unwrap();
+    assert!(dump.lines().any(|l| l.starts_with("# box_side_m = ")));
+    assert!(dump.lines().any(|l| l == "x,y,vx,vy"));
+    let rows = dump
+        .lines()
+        .filter(|l| !l.starts_with('#') && *l != "x,y,vx,vy")
+        .count();
+    assert_eq!(rows, 1089);
+    // No temporary files left behind.
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(left.len(), 2, "{left:?}");
+}
+
+#[test]
+fn an_unwritable_output_fails_before_running_and_leaves_nothing() {
+    let dir = scratch("unwritable");
+    let missing = dir.join("no-such-folder").join("dump.csv");
+    let o = granular_gas(&[
+        "run",
+        "--preset",
+        "fig3",
+        "--dump",
+        missing.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("no-such-folder"), "{}", stderr(&o));
+    assert!(!missing.exists());
+    // An existing file is not damaged by a run that fails.
+    let trace = dir.join("trace.csv");
+    std::fs::write(&trace, "keep me\n").unwrap();
+    let o = granular_gas(&[
+        "run",
+        "--preset",
+        "fig3",
+        "--delta",
+        "2",
+        "--trace",
+        trace.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(3));
+    assert_eq!(std::fs::read_to_string(&trace).unwrap(), "keep me\n");
+}
+
+#[test]
+fn the_same_seed_writes_the_same_bytes() {
+    let dir = scratch("seed");
+    let run = |name: &str, seed: &str| {
+        let path = dir.join(name);
+        let o = granular_gas(&[
+            "run",
+            "--preset",
+            "fig3",
+            "--t-end",
+            "0.5",
+            "--seed",
+            seed,
+            "--dump",
+            path.to_str().unwrap(),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        std::fs::read(path).unwrap()
+    };
+    let a = run("a.csv", "5");
+    let b = run("b.csv", "5");
+    let c = run("c.csv", "6");
+    assert_eq!(a, b);
+    assert_ne!(a, c);
+}
+
+#[test]
+fn presets_lists_the_papers_scenes() {
+    let o = granular_gas(&["presets"]);
+    assert!(o.status.success());
+    let out = String::from_utf8_lossy(&o.stdout);
+    for name in [
+        "fig1a",
+        "fig1b",
+        "fig3",
+        "homogeneous",
+        "negative-delta",
+        "elastic",
+    ] {
+        assert!(out.contains(name), "{out}");
+    }
+}
