@@ -100,7 +100,8 @@ mod tests {
             .collect();
         let good = ks_test(&mut x, |v| normal_cdf(v, 0.0, 1.0));
         assert!(good.p_value > 0.001, "{good:?}");
-        let bad = ks_test(&mut x, |v| normal_cdf(v, 0.0, 1.05));
+        // a 10% wrong width moves D to ~0.022, 3 sigma of the null law at n = 20000
+        let bad = ks_test(&mut x, |v| normal_cdf(v, 0.0, 1.1));
         assert!(bad.p_value < 1e-6, "{bad:?}");
     }
 }

@@ -182,15 +182,17 @@ mod tests {
 
     #[test]
     fn insert_remove_and_wrap() {
+        // 10 / 1 with the 1e-9 margin gives 9 cells of side 10/9
         let mut g = CellGrid::new(10.0, 1.0);
-        let c = g.index(9, 0);
+        assert_eq!(g.per_side(), 9);
+        let c = g.index(8, 0);
         g.insert(c, 5);
         g.insert(c, 7);
         g.remove(c, 5);
         assert_eq!(g.members(c), &[7]);
-        assert_eq!(g.neighbour(9, 1), (0, 10.0));
-        assert_eq!(g.neighbour(0, -1), (9, -10.0));
-        assert_eq!(g.locate(-0.5, 10.2), (9, 0));
-        assert_eq!(g.bounds(9).1, 10.0);
+        assert_eq!(g.neighbour(8, 1), (0, 10.0));
+        assert_eq!(g.neighbour(0, -1), (8, -10.0));
+        assert_eq!(g.locate(-0.5, 10.2), (8, 0));
+        assert_eq!(g.bounds(8).1, 10.0);
     }
 }

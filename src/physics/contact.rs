@@ -102,7 +102,8 @@ mod tests {
     fn collision_conserves_momentum_and_loses_the_right_energy() {
         let vi = [0.3, -0.2];
         let vj = [-0.5, 0.1];
-        let dr = [0.6, 0.8];
+        // r_i - r_j: i sits below-left of j and they approach (dv·dr < 0)
+        let dr = [-0.6, -0.8];
         let e = 0.7;
         let c = collide(dr, [vi[0] - vj[0], vi[1] - vj[1]], e);
         let vi2 = [vi[0] + c.dv_i[0], vi[1] + c.dv_i[1]];
@@ -115,9 +116,10 @@ mod tests {
         };
         let lost = ke(vi, vj) - ke(vi2, vj2);
         let expected = 0.25 * (1.0 - e * e) * c.normal_speed * c.normal_speed;
-        assert!((lost - expected).abs() < 1e-15);
+        assert!((lost - expected).abs() < 1e-14 * expected);
         // normal relative velocity reversed and scaled by e
-        let n = [0.6, 0.8];
+        let n = [-0.6, -0.8];
+        assert!(c.normal_speed < 0.0);
         let vn2 = (vi2[0] - vj2[0]) * n[0] + (vi2[1] - vj2[1]) * n[1];
         assert!((vn2 + e * c.normal_speed).abs() < 1e-15);
     }

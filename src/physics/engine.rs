@@ -938,12 +938,14 @@ mod tests {
     fn head_on_collision_reverses_velocities() {
         let mut s = two_disks(1.0);
         s.advance_to(1.5).unwrap();
-        // contact when the gap of 2 closes at speed 2: t = 1
+        // contact when the gap of 2 closes at speed 2: t = 1, disk 0 at
+        // x = 3; it then moves back at speed 1 for 0.5 s
         assert_eq!(s.tallies().counts.collisions, 1);
         let v = s.velocities();
         assert!((v[0][0] + 1.0).abs() < 1e-15 && (v[1][0] - 1.0).abs() < 1e-15);
         let p = s.positions();
-        assert!((p[0][0] - 1.5).abs() < 1e-12, "{:?}", p);
+        assert!((p[0][0] - 2.5).abs() < 1e-12, "{:?}", p);
+        assert!((p[1][0] - 4.5).abs() < 1e-12, "{:?}", p);
     }
 
     #[test]
