@@ -16,19 +16,13 @@
 #[inline(always)]
 pub fn contact_time(dr: [f64; 2], dv: [f64; 2], sigma2: f64) -> f64 {
     let b = dr[0] * dv[0] + dr[1] * dv[1];
-    if b >= 0.0 {
-        return f64::INFINITY;
-    }
     let c = dr[0] * dr[0] + dr[1] * dr[1] - sigma2;
-    if c <= 0.0 {
-        return 0.0;
-    }
     let v2 = dv[0] * dv[0] + dv[1] * dv[1];
     let d = b * b - v2 * c;
-    if d <= 0.0 {
-        return f64::INFINITY;
-    }
-    c / (-b + d.sqrt())
+    // Branch-free: the outcome of each test is unpredictable (half of all
+    // neighbours recede), so select instead of branching.
+    let t = c.max(0.0) / (d.max(0.0).sqrt() - b);
+    if b < 0.0 && d > 0.0 { t } else { f64::INFINITY }
 }
 
 /// The result of one collision.

@@ -723,9 +723,6 @@ impl Simulation {
     fn scan(&self, i: usize, me: &Disk, c: usize, shift: [f64; 2], best: &mut (f64, u32)) {
         let now = self.time;
         for &k in self.cells.members(c) {
-            if k as usize == i {
-                continue;
-            }
             let o = &self.disks[k as usize];
             let dt = now - o.t;
             let dr = [
@@ -734,10 +731,12 @@ impl Simulation {
             ];
             let dv = [o.vel[0] - me.vel[0], o.vel[1] - me.vel[1]];
             let t = contact_time(dr, dv, self.sigma2);
+            // Disk i itself has dr = dv = 0 and so t = ∞: no test needed.
             if t < best.0 {
                 *best = (t, k);
             }
         }
+        let _ = i;
     }
 
     /// Stores disk `i`'s best collision `(delay, partner)` and its next

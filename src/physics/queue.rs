@@ -9,8 +9,9 @@
 //! Four children per node rather than two: after an event the disk's new
 //! key is usually far in the future and sinks to the bottom, and a 4-ary
 //! heap halves the levels it passes while its four children share one or
-//! two cache lines (measured: 1.3x fewer ns per collision at N = 11025 than
-//! the binary heap, `granular-gas bench`).
+//! two cache lines (measured with `granular-gas bench`: 8% fewer ns per
+//! collision at N = 11025 and 16% at N = 1089 than the binary heap; a
+//! calendar queue was no faster, see docs/performance.md).
 
 /// Children per heap node.
 const ARITY: usize = 4;
