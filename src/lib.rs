@@ -16,3 +16,5 @@ pub mod analysis;
 pub mod cli;
 pub mod experiment;
 pub mod physics;
+pub mod picture;
+pub mod render;

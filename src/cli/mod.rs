@@ -6,7 +6,9 @@
 
 pub mod args;
 mod bench;
+mod progress;
 mod run;
+mod snapshot;
 
 use std::process::ExitCode;
 
@@ -38,6 +40,9 @@ enum Command {
     /// Measure the engine's speed on standard scenes
     #[command(allow_negative_numbers = true)]
     Bench(bench::BenchArgs),
+    /// Render a PNG snapshot of the gas (simulated now, or from a saved state)
+    #[command(allow_negative_numbers = true)]
+    Snapshot(Box<snapshot::SnapshotArgs>),
     /// List the presets named after the paper's figures
     Presets,
 }
@@ -72,6 +77,7 @@ pub fn main() -> ExitCode {
     let result = match cli.command {
         Command::Run(a) => run::run(&a),
         Command::Bench(a) => bench::bench(&a),
+        Command::Snapshot(a) => snapshot::snapshot(&a),
         Command::Presets => {
             print!("{}", args::preset_table());
             Ok(())

@@ -1,15 +1,12 @@
 //! `granular-gas run`: one measured simulation.
 
-use std::io::IsTerminal;
 use std::path::PathBuf;
-use std::time::{Duration, Instant};
 
 use clap::Args;
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use super::{Failure, SimArgs};
 use crate::experiment::files::{self, FileError};
-use crate::experiment::run::{self, Progress, Report, RunError};
+use crate::experiment::run::{Report, RunError};
 
 /// Flags of `granular-gas run`.
 #[derive(Args, Debug)]
@@ -19,7 +16,7 @@ pub struct RunArgs {
     /// Print one JSON object with every parameter and measurement on stdout
     #[arg(long)]
     json: bool,
-    /// Write the temperature trace (columns t,T,collisions,T_mf_ode,T_interval) to this CSV file
+    /// Write the temperature trace (columns t,T,collisions,T_mf_ode,T_interval,crystal_fraction) to this CSV file
     #[arg(long, value_name = "FILE.csv")]
     trace: Option<PathBuf>,
     /// Write the final state (columns x,y,vx,vy in SI units, box side in a header comment) to this CSV file
@@ -55,33 +52,7 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
         files::check_writable(path)?;
     }
 
-    let bar = ProgressBar::with_draw_target(Some(1000), ProgressDrawTarget::hidden());
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{msg} [{bar:30}] {percent}% elapsed {elapsed}, about {eta} left",
-        )
-        .expect("valid template")
-        .progress_chars("=> "),
-    );
-    let started = Instant::now();
-    let show_after = Duration::from_secs(2);
-    let mut shown = false;
-    let t_end = params.t_end;
-    let mut progress = |p: Progress| {
-        if !shown && started.elapsed() > show_after && std::io::stderr().is_terminal() {
-            bar.set_draw_target(ProgressDrawTarget::stderr());
-            shown = true;
-        }
-        let (msg, frac) = match p {
-            Progress::Equilibrating(f) => (format!("equilibrating {:.0}%", 100.0 * f), 0.0),
-            Progress::Running(t) => (format!("t = {t:.3} s of {t_end} s"), t / t_end),
-        };
-        bar.set_message(msg);
-        bar.set_position((frac * 1000.0) as u64);
-    };
-    let out = run::run(&params, &mut progress);
-    bar.finish_and_clear();
-    let out = out?;
+    let out = super::progress::run_with_progress(&params)?;
 
     if let Some(p) = &a.trace {
         files::write_trace(p, &out.trace)?;

@@ -104,15 +104,16 @@ pub fn write_atomically(
     Ok(())
 }
 
-/// Writes the temperature trace: `t,T,collisions,T_mf_ode,T_interval`.
+/// Writes the temperature trace:
+/// `t,T,collisions,T_mf_ode,T_interval,crystal_fraction`.
 pub fn write_trace(path: &Path, trace: &[TraceRow]) -> Result<(), FileError> {
     write_atomically(path, |w| {
-        writeln!(w, "t,T,collisions,T_mf_ode,T_interval")?;
+        writeln!(w, "t,T,collisions,T_mf_ode,T_interval,crystal_fraction")?;
         for r in trace {
             writeln!(
                 w,
-                "{},{},{},{},{}",
-                r.t, r.temperature, r.collisions, r.t_mf_ode, r.t_interval
+                "{},{},{},{},{},{}",
+                r.t, r.temperature, r.collisions, r.t_mf_ode, r.t_interval, r.crystal_fraction
             )?;
         }
         Ok(())

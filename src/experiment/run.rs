@@ -16,6 +16,7 @@ use thiserror::Error;
 
 use crate::analysis::blocking::{BlockEstimate, block_average};
 use crate::analysis::histogram::{Histogram, MomentSummary, Moments};
+use crate::analysis::structure::{crystalline_fraction, local_hexatic_order};
 use crate::physics::driving::Driving;
 use crate::physics::initial::{InitError, Lattice, lattice_positions, maxwellian_velocities};
 use crate::physics::params::{ParamError, Params};
@@ -68,6 +69,9 @@ pub struct TraceRow {
     /// Time average of the temperature over the interval ending at `t`
     /// (at `t = 0`, the instantaneous value).
     pub t_interval: f64,
+    /// Fraction of disks in crystalline order at `t`
+    /// ([`crystalline_fraction`]): the cluster measure.
+    pub crystal_fraction: f64,
 }
 
 /// The disks at the end of a run.
@@ -263,6 +267,16 @@ pub fn resolved(params: &Params) -> Params {
     }
 }
 
+/// The crystalline fraction of the disks of `sim` now.
+fn crystal(sim: &Simulation) -> f64 {
+    let g = sim.geometry();
+    crystalline_fraction(&local_hexatic_order(
+        &sim.positions(),
+        g.side,
+        2.0 * g.radius,
+    ))
+}
+
 /// Runs `params` through the protocol and measures.
 pub fn run(params: &Params, progress: &mut dyn FnMut(Progress)) -> Result<RunOutput, RunError> {
     let started = Instant::now();
@@ -300,6 +314,7 @@ pub fn run(params: &Params, progress: &mut dyn FnMut(Progress)) -> Result<RunOut
         collisions: 0,
         t_mf_ode: ode[0],
         t_interval: t_start,
+        crystal_fraction: crystal(&sim),
     });
 
     let mut window: Option<(f64, Tallies)> = (transient <= 0.0).then_some((0.0, on));
@@ -318,6 +333,7 @@ pub fn run(params: &Params, progress: &mut dyn FnMut(Progress)) -> Result<RunOut
             collisions: now.counts.collisions - on.counts.collisions,
             t_mf_ode: ode[k + 1],
             t_interval,
+            crystal_fraction: crystal(&sim),
         });
         if window.is_some() {
             steady.push(t_interval);

@@ -1,0 +1,127 @@
+//! `granular-gas snapshot`: a PNG picture of the gas, simulated now or read
+//! from a state written by `run --dump`.
+
+use std::path::PathBuf;
+
+use clap::{Args, ValueEnum};
+
+use super::{Failure, SimArgs};
+use crate::experiment::files;
+use crate::picture::{self, ColorMode};
+use crate::render::Gpu;
+use crate::render::color::Palette;
+
+/// Colour modes on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ColorArg {
+    /// Dark disks on white, like the paper's Fig. 1
+    Uniform,
+    /// Speed over the rms speed, perceptual colormap with a legend
+    Speed,
+    /// Local hexatic order q6: crystalline clusters bright, gas dark
+    Structure,
+}
+
+impl From<ColorArg> for ColorMode {
+    fn from(c: ColorArg) -> Self {
+        match c {
+            ColorArg::Uniform => ColorMode::Uniform,
+            ColorArg::Speed => ColorMode::Speed,
+            ColorArg::Structure => ColorMode::Structure,
+        }
+    }
+}
+
+/// Colour profiles.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum PaletteArg {
+    /// White background, near-black disks
+    Paper,
+    /// Light background with a darker surround, high contrast, for projectors
+    Projector,
+}
+
+/// Flags of `granular-gas snapshot`.
+#[derive(Args, Debug)]
+pub struct SnapshotArgs {
+    #[command(flatten)]
+    sim: SimArgs,
+    /// The PNG file to write
+    #[arg(long, value_name = "FILE.png")]
+    out: PathBuf,
+    /// Render this state (written by `run --dump`) instead of simulating
+    #[arg(long, value_name = "FILE.csv")]
+    from: Option<PathBuf>,
+    /// Image side in pixels
+    #[arg(long, value_name = "PIXELS", default_value_t = 1024)]
+    size: u32,
+    /// How disks are coloured
+    #[arg(long, value_enum, default_value_t = ColorArg::Uniform)]
+    color: ColorArg,
+    /// Colour profile
+    #[arg(long, value_enum, default_value_t = PaletteArg::Paper)]
+    palette: PaletteArg,
+}
+
+/// Largest image side accepted (the GPU may allow less).
+pub const MAX_SIZE: u32 = 16384;
+
+pub fn snapshot(a: &SnapshotArgs) -> Result<(), Failure> {
+    if !(16..=MAX_SIZE).contains(&a.size) {
+        return Err(Failure::Input(format!(
+            "image size (--size) = {} is outside the allowed range [16, {MAX_SIZE}] pixels",
+            a.size
+        )));
+    }
+    files::check_writable(&a.out)?;
+    let (state, caption) = match &a.from {
+        Some(path) => {
+            if a.sim != SimArgs::default() {
+                return Err(Failure::Input(
+                    "--from renders a saved state: simulation flags cannot be given with it".into(),
+                ));
+            }
+            let state = files::read_dump(path)?;
+            let caption = format!(
+                "{}: N = {}, t = {:.4} s",
+                path.file_name()
+                    .map_or_else(String::new, |n| n.to_string_lossy().into_owned()),
+                state.positions.len(),
+                state.time
+            );
+            (state, caption)
+        }
+        None => {
+            let params = a.sim.params().map_err(|e| Failure::Input(e.to_string()))?;
+            params
+                .validate()
+                .map_err(|e| Failure::Input(format!("invalid parameter: {e}")))?;
+            let out = super::progress::run_with_progress(&params)?;
+            let caption = format!(
+                "N = {}, ν = {}, r = {}, δ = {}, H_dr = {} 1/s, t = {} s",
+                params.n, params.nu, params.r, params.delta, params.h_dr, params.t_end
+            );
+            (out.final_state, caption)
+        }
+    };
+    let gpu = Gpu::headless().map_err(|e| Failure::Input(e.to_string()))?;
+    eprintln!("rendering on {}", gpu.adapter);
+    let palette = match a.palette {
+        PaletteArg::Paper => Palette::PAPER,
+        PaletteArg::Projector => Palette::PROJECTOR,
+    };
+    let img = picture::snapshot(&gpu, &state, a.color.into(), &palette, a.size, &caption)
+        .map_err(|e| Failure::Input(e.to_string()))?;
+    let mut png = Vec::new();
+    img.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+        .map_err(|e| Failure::Input(format!("PNG encoding failed: {e}")))?;
+    files::write_atomically(&a.out, |w| w.write_all(&png))?;
+    eprintln!(
+        "wrote {} ({} × {} pixels, {} disks)",
+        a.out.display(),
+        a.size,
+        a.size,
+        state.positions.len()
+    );
+    Ok(())
+}

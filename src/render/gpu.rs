@@ -1,0 +1,205 @@
+//! The wgpu part: a pipeline that draws a [`Scene`] as instanced quads, each
+//! cut into an anti-aliased circle by the fragment shader
+//! (`shaders/disks.wgsl`). Works on any render target (window surface or
+//! offscreen texture) of any 8-bit colour format.
+
+use super::color::srgb_to_linear;
+use super::scene::{Instance, Rgba, Scene};
+use super::view::View;
+
+const SHADER: &str = include_str!("../../shaders/disks.wgsl");
+
+/// The GPU objects that draw disks.
+pub struct DiskRenderer {
+    pipeline: wgpu::RenderPipeline,
+    view_buffer: wgpu::Buffer,
+    bind_group: wgpu::BindGroup,
+    instances: wgpu::Buffer,
+    capacity: usize,
+    count: u32,
+    srgb_target: bool,
+    scissor: Option<[u32; 4]>,
+}
+
+impl DiskRenderer {
+    /// A renderer for targets of `format`.
+    pub fn new(device: &wgpu::Device, format: wgpu::TextureFormat) -> Self {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("disks.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(SHADER.into()),
+        });
+        let bind_group_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("view"),
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::VERTEX,
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
+                count: None,
+            }],
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("disks"),
+            bind_group_layouts: &[Some(&bind_group_layout)],
+            immediate_size: 0,
+        });
+        const ATTRIBUTES: [wgpu::VertexAttribute; 4] =
+            wgpu::vertex_attr_array![0 => Float32x2, 1 => Float32, 2 => Float32, 3 => Float32x4];
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("disks"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: std::mem::size_of::<Instance>() as wgpu::BufferAddress,
+                    step_mode: wgpu::VertexStepMode::Instance,
+                    attributes: &ATTRIBUTES,
+                })],
+            },
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format,
+                    blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            primitive: wgpu::PrimitiveState {
+                topology: wgpu::PrimitiveTopology::TriangleStrip,
+                ..Default::default()
+            },
+            depth_stencil: None,
+            multisample: wgpu::MultisampleState::default(),
+            multiview_mask: None,
+            cache: None,
+        });
+        let view_buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("view"),
+            size: std::mem::size_of::<super::view::ViewUniform>() as u64,
+            usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("view"),
+            layout: &bind_group_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: view_buffer.as_entire_binding(),
+            }],
+        });
+        let capacity = 1024;
+        DiskRenderer {
+            pipeline,
+            view_buffer,
+            bind_group,
+            instances: Self::instance_buffer(device, capacity),
+            capacity,
+            count: 0,
+            srgb_target: format.is_srgb(),
+            scissor: None,
+        }
+    }
+
+    fn instance_buffer(device: &wgpu::Device, capacity: usize) -> wgpu::Buffer {
+        device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("disk instances"),
+            size: (capacity * std::mem::size_of::<Instance>()) as u64,
+            usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        })
+    }
+
+    /// The colour to clear the target with (the surround of `scene`), in
+    /// the target's encoding.
+    pub fn clear_color(&self, scene: &Scene) -> wgpu::Color {
+        let c = self.encode(scene.surround);
+        wgpu::Color {
+            r: c[0] as f64,
+            g: c[1] as f64,
+            b: c[2] as f64,
+            a: c[3] as f64,
+        }
+    }
+
+    fn encode(&self, c: Rgba) -> Rgba {
+        if self.srgb_target {
+            [
+                srgb_to_linear(c[0]),
+                srgb_to_linear(c[1]),
+                srgb_to_linear(c[2]),
+                c[3],
+            ]
+        } else {
+            c
+        }
+    }
+
+    /// Uploads `scene` seen through `view` into a viewport of
+    /// `width × height` pixels.
+    pub fn prepare(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        scene: &Scene,
+        view: &View,
+        width: u32,
+        height: u32,
+    ) {
+        let (w, h) = (width as f64, height as f64);
+        queue.write_buffer(
+            &self.view_buffer,
+            0,
+            bytemuck::bytes_of(&view.uniform(w, h)),
+        );
+        if scene.instances.len() > self.capacity {
+            self.capacity = scene.instances.len().next_power_of_two();
+            self.instances = Self::instance_buffer(device, self.capacity);
+        }
+        if self.srgb_target {
+            let encoded: Vec<Instance> = scene
+                .instances
+                .iter()
+                .map(|i| Instance {
+                    color: self.encode(i.color),
+                    ..*i
+                })
+                .collect();
+            queue.write_buffer(&self.instances, 0, bytemuck::cast_slice(&encoded));
+        } else {
+            queue.write_buffer(&self.instances, 0, bytemuck::cast_slice(&scene.instances));
+        }
+        self.count = scene.instances.len() as u32;
+        // Cut everything at the box edge, so periodic images show only
+        // where they belong.
+        self.scissor = view.box_rect(w, h).map(|r| {
+            let x0 = r.x.floor().max(0.0) as u32;
+            let y0 = r.y.floor().max(0.0) as u32;
+            let x1 = ((r.x + r.width).ceil() as u32).min(width);
+            let y1 = ((r.y + r.height).ceil() as u32).min(height);
+            [x0, y0, x1 - x0, y1 - y0]
+        });
+    }
+
+    /// Records the draw into `pass` (whose target has the size given to
+    /// [`DiskRenderer::prepare`]).
+    pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>) {
+        let Some([x, y, w, h]) = self.scissor else {
+            return; // the box is outside the viewport
+        };
+        if w == 0 || h == 0 || self.count == 0 {
+            return;
+        }
+        pass.set_scissor_rect(x, y, w, h);
+        pass.set_pipeline(&self.pipeline);
+        pass.set_bind_group(0, &self.bind_group, &[]);
+        pass.set_vertex_buffer(0, self.instances.slice(..));
+        pass.draw(0..4, 0..self.count);
+    }
+}

@@ -1,0 +1,152 @@
+//! `granular-gas snapshot` as a user meets it: the PNG it writes, and clean
+//! failures that leave no partial file.
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+fn granular_gas(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_granular-gas"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("granular-gas-snap-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn err(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+#[test]
+fn snapshot_writes_a_png_of_the_requested_size_from_a_run_and_from_a_dump() {
+    let dir = scratch("ok");
+    let png = dir.join("fig3.png");
+    let dump = dir.join("state.csv");
+    let o = granular_gas(&[
+        "run",
+        "--preset",
+        "fig3",
+        "--t-end",
+        "1",
+        "--dump",
+        dump.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", err(&o));
+    for color in ["uniform", "speed", "structure"] {
+        let o = granular_gas(&[
+            "snapshot",
+            "--from",
+            dump.to_str().unwrap(),
+            "--out",
+            png.to_str().unwrap(),
+            "--size",
+            "320",
+            "--color",
+            color,
+        ]);
+        assert!(o.status.success(), "{color}: {}", err(&o));
+        assert!(
+            err(&o).contains("rendering on"),
+            "names the adapter: {}",
+            err(&o)
+        );
+        let img = image::open(&png).unwrap();
+        assert_eq!((img.width(), img.height()), (320, 320));
+        assert_eq!(
+            image::ImageFormat::from_path(&png).unwrap(),
+            image::ImageFormat::Png
+        );
+    }
+    // simulating directly: the same state as the dump, so the same picture
+    let direct = dir.join("direct.png");
+    let from_dump = dir.join("from-dump.png");
+    for (args, out) in [
+        (vec!["--preset", "fig3", "--t-end", "1"], &direct),
+        (vec!["--from", dump.to_str().unwrap()], &from_dump),
+    ] {
+        let mut all = vec!["snapshot", "--size", "200", "--out", out.to_str().unwrap()];
+        all.extend(args);
+        let o = granular_gas(&all);
+        assert!(o.status.success(), "{}", err(&o));
+    }
+    let a = image::open(&direct).unwrap().to_rgba8();
+    let b = image::open(&from_dump).unwrap().to_rgba8();
+    let differing = a.pixels().zip(b.pixels()).filter(|(p, q)| p != q).count();
+    // The dump stores positions in decimal with full round-trip precision.
+    assert_eq!(differing, 0);
+}
+
+#[test]
+fn bad_outputs_and_inputs_fail_cleanly_and_leave_nothing() {
+    let dir = scratch("bad");
+    let missing_dir = dir.join("nope").join("x.png");
+    let o = granular_gas(&[
+        "snapshot",
+        "--preset",
+        "fig3",
+        "--out",
+        missing_dir.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(err(&o).contains("nope"), "{}", err(&o));
+
+    let out = dir.join("x.png");
+    let o = granular_gas(&[
+        "snapshot",
+        "--from",
+        dir.join("absent.csv").to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(err(&o).contains("absent.csv"), "{}", err(&o));
+    assert!(!out.exists());
+
+    let garbage = dir.join("garbage.csv");
+    std::fs::write(&garbage, "x,y,vx,vy\n1,2,three,4\n").unwrap();
+    let o = granular_gas(&[
+        "snapshot",
+        "--from",
+        garbage.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(err(&o).contains("garbage.csv"), "{}", err(&o));
+    assert!(!out.exists());
+
+    let o = granular_gas(&[
+        "snapshot",
+        "--preset",
+        "fig3",
+        "--size",
+        "0",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(err(&o).contains("--size"), "{}", err(&o));
+
+    let o = granular_gas(&[
+        "snapshot",
+        "--preset",
+        "fig3",
+        "--r",
+        "2",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(err(&o).contains("[0, 1]"), "{}", err(&o));
+    assert!(!out.exists());
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(left.len(), 1, "only garbage.csv: {left:?}");
+}
