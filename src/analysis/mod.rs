@@ -3,6 +3,7 @@
 //! and the local structure of point configurations.
 
 pub mod blocking;
+pub mod fit;
 pub mod goodness;
 pub mod histogram;
 pub mod structure;

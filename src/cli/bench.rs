@@ -25,6 +25,100 @@ pub struct BenchArgs {
     /// Print the results as JSON
     #[arg(long)]
     json: bool,
+    /// Time the renderer instead: scene build, render and read-back of
+    /// 11025 and 10^6 disks at 1024 and 2048 pixels
+    #[arg(long)]
+    render: bool,
+}
+
+/// One render timing.
+#[derive(Debug, Serialize)]
+struct RenderResult {
+    disks: usize,
+    pixels: u32,
+    /// Median over the timed repetitions, s.
+    scene_s: f64,
+    render_and_readback_s: f64,
+}
+
+/// Times the headless renderer on square lattices at nu = 0.34.
+fn bench_render(a: &BenchArgs) -> Result<(), Failure> {
+    use crate::render::color::Palette;
+    use crate::render::{DiskRenderer, Gpu, Scene, View};
+    let gpu = Gpu::headless().map_err(|e| Failure::Input(e.to_string()))?;
+    eprintln!("rendering on {}", gpu.adapter);
+    let mut renderer = DiskRenderer::new(&gpu.device, crate::render::headless::OFFSCREEN_FORMAT);
+    let reps = if a.quick { 1 } else { 3 };
+    let median = |mut v: Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let mut results = Vec::new();
+    if !a.json {
+        println!(
+            "{:>9}{:>8}{:>12}{:>22}",
+            "disks", "pixels", "scene s", "render+readback s"
+        );
+    }
+    for &n in &[11_025usize, 1_000_000] {
+        let k = (n as f64).sqrt().ceil() as usize;
+        let side = 1.0;
+        let radius = (0.34 / (n as f64 * std::f64::consts::PI)).sqrt();
+        let positions: Vec<[f64; 2]> = (0..n)
+            .map(|i| {
+                [
+                    ((i % k) as f64 + 0.5) / k as f64,
+                    ((i / k) as f64 + 0.5) / k as f64,
+                ]
+            })
+            .collect();
+        let colors = vec![Palette::PAPER.disk; n];
+        for &px in &[1024u32, 2048] {
+            let mut scene_t = Vec::new();
+            let mut render_t = Vec::new();
+            for rep in 0..=reps {
+                let clock = Instant::now();
+                let scene = Scene::new(
+                    side,
+                    radius,
+                    &positions,
+                    &colors,
+                    Palette::PAPER.background,
+                    Palette::PAPER.surround,
+                );
+                let t_scene = clock.elapsed().as_secs_f64();
+                let clock = Instant::now();
+                gpu.render(&mut renderer, &scene, &View::default(), px, px)
+                    .map_err(|e| Failure::Input(e.to_string()))?;
+                let t_render = clock.elapsed().as_secs_f64();
+                if rep > 0 {
+                    // the first repetition warms caches and compiles shaders
+                    scene_t.push(t_scene);
+                    render_t.push(t_render);
+                }
+            }
+            let r = RenderResult {
+                disks: n,
+                pixels: px,
+                scene_s: median(scene_t),
+                render_and_readback_s: median(render_t),
+            };
+            if !a.json {
+                println!(
+                    "{:>9}{:>8}{:>12.4}{:>22.4}",
+                    r.disks, r.pixels, r.scene_s, r.render_and_readback_s
+                );
+            }
+            results.push(r);
+        }
+    }
+    if a.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&results).expect("results serialise")
+        );
+    }
+    Ok(())
 }
 
 /// One scene's measured speed.
@@ -153,6 +247,9 @@ fn advance_collisions(
 }
 
 pub fn bench(a: &BenchArgs) -> Result<(), Failure> {
+    if a.render {
+        return bench_render(a);
+    }
     let target = if a.quick {
         200_000
     } else {

@@ -1,4 +1,5 @@
-//! The command line: `granular-gas <subcommand> [flags]`.
+//! The command line: `granular-gas [flags]` opens the interactive window;
+//! `granular-gas <subcommand> [flags]` runs a headless job.
 //!
 //! Exit status: 0 success; 2 bad input (a parameter out of range, an unknown
 //! preset, an unwritable or unreadable file); 3 the run stopped on a
@@ -6,9 +7,12 @@
 
 pub mod args;
 mod bench;
+mod gui;
 mod progress;
 mod run;
 mod snapshot;
+
+pub use snapshot::encode_png;
 
 use std::process::ExitCode;
 
@@ -23,12 +27,18 @@ pub use args::SimArgs;
     name = "granular-gas",
     version,
     about,
-    long_about = None,
-    arg_required_else_help = true
+    long_about = "Event-driven simulation of a 2D granular gas of inelastic hard disks with \
+multiplicative driving (Cafiero, Luding & Herrmann, PRL 84, 6014 (2000)).\n\n\
+Without a subcommand it opens the interactive window (the flags below set its first run); \
+with one it runs a headless job.",
+    args_conflicts_with_subcommands = true,
+    allow_negative_numbers = true
 )]
 pub struct Cli {
     #[command(subcommand)]
-    command: Command,
+    command: Option<Command>,
+    #[command(flatten)]
+    gui: gui::GuiArgs,
 }
 
 #[derive(Subcommand, Debug)]
@@ -75,13 +85,16 @@ impl Failure {
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        Command::Run(a) => run::run(&a),
-        Command::Bench(a) => bench::bench(&a),
-        Command::Snapshot(a) => snapshot::snapshot(&a),
-        Command::Presets => {
-            print!("{}", args::preset_table());
-            Ok(())
-        }
+        None => gui::gui(&cli.gui),
+        Some(command) => match command {
+            Command::Run(a) => run::run(&a),
+            Command::Bench(a) => bench::bench(&a),
+            Command::Snapshot(a) => snapshot::snapshot(&a),
+            Command::Presets => {
+                print!("{}", args::preset_table());
+                Ok(())
+            }
+        },
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

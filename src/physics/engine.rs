@@ -327,9 +327,16 @@ impl Simulation {
     }
 
     /// Sets (or with `None` removes) the driving; the next kick comes one
-    /// period from now.
+    /// period from now, unless a driving of the same period was on, whose
+    /// kick schedule is then kept (live changes of δ and H_dr).
     pub fn set_driving(&mut self, driving: Option<Driving>) {
+        let same_period =
+            matches!((self.driving, driving), (Some(a), Some(b)) if a.period == b.period);
         self.driving = driving;
+        if same_period {
+            // A live change of delta or H_dr keeps the kick schedule.
+            return;
+        }
         self.kick_origin = self.time;
         self.kicks_since_origin = 0;
         self.next_kick = match driving {

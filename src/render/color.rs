@@ -60,7 +60,7 @@ impl Palette {
     pub const PAPER: Palette = Palette {
         background: [1.0, 1.0, 1.0, 1.0],
         surround: [0.92, 0.92, 0.92, 1.0],
-        disk: [0.08, 0.08, 0.10, 1.0],
+        disk: [0.08, 0.08, 0.08, 1.0],
         ink: [0.0, 0.0, 0.0, 1.0],
     };
 

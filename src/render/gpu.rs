@@ -19,6 +19,7 @@ pub struct DiskRenderer {
     count: u32,
     srgb_target: bool,
     scissor: Option<[u32; 4]>,
+    viewport: [f32; 4],
 }
 
 impl DiskRenderer {
@@ -104,6 +105,7 @@ impl DiskRenderer {
             count: 0,
             srgb_target: format.is_srgb(),
             scissor: None,
+            viewport: [0.0; 4],
         }
     }
 
@@ -141,8 +143,8 @@ impl DiskRenderer {
         }
     }
 
-    /// Uploads `scene` seen through `view` into a viewport of
-    /// `width × height` pixels.
+    /// Uploads `scene` seen through `view` into a target of
+    /// `width × height` pixels, drawn over the whole target.
     pub fn prepare(
         &mut self,
         device: &wgpu::Device,
@@ -152,7 +154,30 @@ impl DiskRenderer {
         width: u32,
         height: u32,
     ) {
-        let (w, h) = (width as f64, height as f64);
+        self.prepare_in(
+            device,
+            queue,
+            scene,
+            view,
+            [0, 0, width, height],
+            [width, height],
+        );
+    }
+
+    /// Uploads `scene` seen through `view` into the viewport `area`
+    /// (`[x, y, width, height]` in pixels, origin top left) of a target of
+    /// size `target`.
+    pub fn prepare_in(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        scene: &Scene,
+        view: &View,
+        area: [u32; 4],
+        target: [u32; 2],
+    ) {
+        let [ax, ay, aw, ah] = area;
+        let (w, h) = (aw.max(1) as f64, ah.max(1) as f64);
         queue.write_buffer(
             &self.view_buffer,
             0,
@@ -176,14 +201,19 @@ impl DiskRenderer {
             queue.write_buffer(&self.instances, 0, bytemuck::cast_slice(&scene.instances));
         }
         self.count = scene.instances.len() as u32;
+        self.viewport = [ax as f32, ay as f32, w as f32, h as f32];
         // Cut everything at the box edge, so periodic images show only
-        // where they belong.
-        self.scissor = view.box_rect(w, h).map(|r| {
-            let x0 = r.x.floor().max(0.0) as u32;
-            let y0 = r.y.floor().max(0.0) as u32;
-            let x1 = ((r.x + r.width).ceil() as u32).min(width);
-            let y1 = ((r.y + r.height).ceil() as u32).min(height);
-            [x0, y0, x1 - x0, y1 - y0]
+        // where they belong (and at the viewport's edge).
+        self.scissor = view.box_rect(w, h).and_then(|r| {
+            let x0 = (ax as f64 + r.x.floor().max(0.0)) as u32;
+            let y0 = (ay as f64 + r.y.floor().max(0.0)) as u32;
+            let x1 = ((ax as f64 + (r.x + r.width).ceil()) as u32)
+                .min(target[0])
+                .min(ax + aw);
+            let y1 = ((ay as f64 + (r.y + r.height).ceil()) as u32)
+                .min(target[1])
+                .min(ay + ah);
+            (x1 > x0 && y1 > y0).then_some([x0, y0, x1 - x0, y1 - y0])
         });
     }
 
@@ -196,6 +226,8 @@ impl DiskRenderer {
         if w == 0 || h == 0 || self.count == 0 {
             return;
         }
+        let [vx, vy, vw, vh] = self.viewport;
+        pass.set_viewport(vx, vy, vw, vh, 0.0, 1.0);
         pass.set_scissor_rect(x, y, w, h);
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, &self.bind_group, &[]);

@@ -1,0 +1,8 @@
+//! The interactive visualizer: a window (winit) in which the disk renderer
+//! draws the live gas and egui draws the controls and plots over it, fed by
+//! the simulation thread.
+
+pub mod mailbox;
+pub mod simulation_thread;
+pub mod ui;
+pub mod window;

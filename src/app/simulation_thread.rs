@@ -1,0 +1,702 @@
+//! The simulation thread: owns the engine, applies commands from the window
+//! in the order they were sent, advances the gas at the requested speed and
+//! publishes snapshots into a [`Mailbox`] (newest wins). It never waits for
+//! the window; the window never waits for it.
+
+use std::panic::{AssertUnwindSafe, catch_unwind};
+use std::sync::Arc;
+use std::sync::mpsc::{Receiver, Sender, TryRecvError, channel};
+use std::thread::JoinHandle;
+use std::time::{Duration, Instant};
+
+use super::mailbox::Mailbox;
+use crate::analysis::fit::{StretchedExponential, Weighting, fit_stretched_exponential};
+use crate::analysis::histogram::Histogram;
+use crate::analysis::structure::local_hexatic_order;
+use crate::experiment::run::{
+    RUNAWAY_FACTOR, equilibrate_and_switch_on, initial_simulation, resolved,
+};
+use crate::physics::driving::Driving;
+use crate::physics::{Params, Simulation};
+use crate::picture::ColorMode;
+
+/// What the window asks of the simulation.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Command {
+    /// Normal restitution r, live.
+    SetRestitution(f64),
+    /// Driving exponent δ, live.
+    SetDelta(f64),
+    /// Driving rate H_dr (1/s), live.
+    SetDrivingRate(f64),
+    /// Pause or run.
+    SetPaused(bool),
+    /// Advance by one driving period (or one mean free time) and pause.
+    Step,
+    /// Start again from these parameters (N, ν, f_dr, seed... take effect).
+    Reset(Box<Params>),
+    /// Simulated seconds per wall-clock second; `None`: as fast as possible.
+    SetSpeed(Option<f64>),
+    /// Which per-disk colour data to compute.
+    SetColorMode(ColorMode),
+    /// End the thread.
+    Quit,
+}
+
+/// Why the simulation is not running.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Status {
+    /// Equilibrating after a reset.
+    Starting,
+    /// Running.
+    Running,
+    /// Paused by the user.
+    Paused,
+    /// Stopped by the physics or a crash, with the message; paused.
+    Failed(String),
+}
+
+/// The distribution of `v_x / sqrt(<v_x²>)`, accumulated since the last
+/// parameter change, with its stretched-exponential fit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct VelocityDistribution {
+    /// Bin centres (dimensionless).
+    pub centers: Vec<f64>,
+    /// Normalised density.
+    pub density: Vec<f64>,
+    /// Counts.
+    pub counts: Vec<u64>,
+    /// Samples in it.
+    pub samples: u64,
+    /// Unweighted fit of ln f (the tails have their say).
+    pub fit: Option<StretchedExponential>,
+}
+
+/// What the window shows: a copy of the state at one instant.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Snapshot {
+    /// Parameters in force.
+    pub params: Params,
+    /// Simulated time since switch-on, s.
+    pub time: f64,
+    /// Temperature.
+    pub temperature: f64,
+    /// Box side, m.
+    pub side: f64,
+    /// Disk radius, m.
+    pub radius: f64,
+    /// Positions, m.
+    pub positions: Vec<[f64; 2]>,
+    /// Per-disk colour data for the colour mode asked for (empty in the
+    /// uniform mode): speed over rms speed, or hexatic order.
+    pub color_data: Vec<f64>,
+    /// The colour mode `color_data` is for.
+    pub color_mode: ColorMode,
+    /// Collisions since switch-on.
+    pub collisions: u64,
+    /// Collisions the TC model made elastic since switch-on.
+    pub tc_activations: u64,
+    /// Collisions per wall-clock second, recently.
+    pub collisions_per_s: f64,
+    /// Simulated seconds per wall second, recently.
+    pub real_time_factor: f64,
+    /// `(t, T)` since the last reset (at most [`HISTORY`] points).
+    pub history: Vec<[f64; 2]>,
+    /// `(t, T)` at the last parameter change: the start of the mean-field
+    /// solution the window draws.
+    pub change: [f64; 2],
+    /// The velocity distribution since the last change.
+    pub distribution: Option<VelocityDistribution>,
+    /// Running, paused or failed.
+    pub status: Status,
+    /// What the engine itself holds now (the proof that a live change
+    /// arrived): restitution, and the driving exponent and rate (none
+    /// without driving).
+    pub engine: EngineSettings,
+}
+
+/// Settings read back from the engine.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct EngineSettings {
+    /// Restitution r.
+    pub restitution: f64,
+    /// Driving exponent δ, if driven.
+    pub delta: Option<f64>,
+    /// Per-component kick standard deviation, if driven.
+    pub kick_std: Option<f64>,
+}
+
+/// Most points of the temperature history kept (older ones thinned).
+pub const HISTORY: usize = 4000;
+/// Bins of the velocity distribution over ±[`DISTRIBUTION_RANGE`].
+pub const DISTRIBUTION_BINS: usize = 120;
+/// Half-width of the distribution, in units of the rms velocity component.
+pub const DISTRIBUTION_RANGE: f64 = 8.0;
+
+/// The engine with everything the window needs around it; driven by
+/// [`run`] on its own thread, and directly by tests.
+pub struct Worker {
+    params: Params,
+    sim: Option<Simulation>,
+    status: Status,
+    paused: bool,
+    speed: Option<f64>,
+    color_mode: ColorMode,
+    history: Vec<[f64; 2]>,
+    history_stride: usize,
+    history_skip: usize,
+    change: [f64; 2],
+    histogram: Histogram,
+    samples: u64,
+    rate_clock: (Instant, u64, f64),
+    collisions_per_s: f64,
+    real_time_factor: f64,
+}
+
+impl Worker {
+    /// A worker for `params`; the gas is built on the first [`Worker::reset`].
+    pub fn new(params: Params) -> Self {
+        Worker {
+            params,
+            sim: None,
+            status: Status::Starting,
+            paused: false,
+            speed: None,
+            color_mode: ColorMode::Uniform,
+            history: Vec::new(),
+            history_stride: 1,
+            history_skip: 0,
+            change: [0.0, 0.0],
+            histogram: Histogram::new(-DISTRIBUTION_RANGE, DISTRIBUTION_RANGE, DISTRIBUTION_BINS),
+            samples: 0,
+            rate_clock: (Instant::now(), 0, 0.0),
+            collisions_per_s: 0.0,
+            real_time_factor: 0.0,
+        }
+    }
+
+    /// Parameters in force.
+    pub fn params(&self) -> &Params {
+        &self.params
+    }
+
+    /// The engine, once built.
+    pub fn simulation(&self) -> Option<&Simulation> {
+        self.sim.as_ref()
+    }
+
+    /// Running, paused or failed.
+    pub fn status(&self) -> &Status {
+        &self.status
+    }
+
+    /// Builds the gas anew from the parameters: lattice, Maxwellian,
+    /// elastic equilibration, switch-on.
+    pub fn reset(&mut self) {
+        self.sim = None;
+        self.history.clear();
+        self.history_stride = 1;
+        self.history_skip = 0;
+        self.reset_distribution();
+        let params = resolved(&self.params);
+        let built = initial_simulation(&params).and_then(|(mut sim, _)| {
+            equilibrate_and_switch_on(&mut sim, &params, &mut |_| {})?;
+            Ok(sim)
+        });
+        match built {
+            Ok(sim) => {
+                self.change = [0.0, sim.temperature()];
+                self.sim = Some(sim);
+                self.status = if self.paused {
+                    Status::Paused
+                } else {
+                    Status::Running
+                };
+                self.record();
+            }
+            Err(e) => self.fail(e.to_string()),
+        }
+    }
+
+    fn fail(&mut self, message: String) {
+        self.paused = true;
+        self.status = Status::Failed(message);
+    }
+
+    fn reset_distribution(&mut self) {
+        self.histogram = Histogram::new(-DISTRIBUTION_RANGE, DISTRIBUTION_RANGE, DISTRIBUTION_BINS);
+        self.samples = 0;
+    }
+
+    /// Applies one command. Returns `false` for [`Command::Quit`].
+    pub fn apply(&mut self, command: Command) -> bool {
+        match command {
+            Command::SetRestitution(r) => {
+                if (0.0..=1.0).contains(&r) {
+                    self.params.r = r;
+                    if let Some(sim) = &mut self.sim {
+                        sim.set_restitution(r);
+                    }
+                    self.parameters_changed();
+                }
+            }
+            Command::SetDelta(delta) => {
+                if delta.is_finite() {
+                    self.params.delta = delta;
+                    self.update_driving();
+                }
+            }
+            Command::SetDrivingRate(h) => {
+                if h.is_finite() && h >= 0.0 {
+                    self.params.h_dr = h;
+                    self.update_driving();
+                }
+            }
+            Command::SetPaused(p) => {
+                self.paused = p;
+                if !matches!(self.status, Status::Failed(_)) && self.sim.is_some() {
+                    self.status = if p { Status::Paused } else { Status::Running };
+                }
+                if !p && matches!(self.status, Status::Failed(_)) {
+                    // resuming after a failure needs a reset
+                    self.paused = true;
+                }
+            }
+            Command::Step => {
+                self.paused = true;
+                if self.sim.is_some() && !matches!(self.status, Status::Failed(_)) {
+                    self.status = Status::Paused;
+                    let dt = self.step_length();
+                    let t = self.sim.as_ref().map_or(0.0, |s| s.time());
+                    self.advance_to(t + dt);
+                }
+            }
+            Command::Reset(p) => {
+                if p.validate().is_ok() {
+                    self.params = *p;
+                }
+                self.reset();
+            }
+            Command::SetSpeed(s) => self.speed = s.filter(|v| v.is_finite() && *v > 0.0),
+            Command::SetColorMode(m) => self.color_mode = m,
+            Command::Quit => return false,
+        }
+        true
+    }
+
+    fn update_driving(&mut self) {
+        if let Some(sim) = &mut self.sim {
+            sim.set_driving(Driving::from_params(&self.params));
+            let t_ref = self
+                .params
+                .mean_field()
+                .steady_temperature()
+                .unwrap_or(0.0)
+                .max(sim.temperature());
+            sim.set_runaway_limit(RUNAWAY_FACTOR * t_ref.max(f64::MIN_POSITIVE));
+        }
+        self.parameters_changed();
+    }
+
+    fn parameters_changed(&mut self) {
+        if let Some(sim) = &self.sim {
+            self.change = [sim.time(), sim.temperature()];
+        }
+        self.reset_distribution();
+    }
+
+    /// One driving period, or one mean free time without driving.
+    fn step_length(&self) -> f64 {
+        if self.params.h_dr > 0.0 {
+            1.0 / self.params.f_dr
+        } else {
+            let t = self
+                .sim
+                .as_ref()
+                .map_or(1.0, |s| s.temperature())
+                .max(1e-12);
+            1.0 / self.params.mean_field().collision_frequency(t)
+        }
+    }
+
+    /// Whether time should pass.
+    pub fn is_running(&self) -> bool {
+        !self.paused && self.sim.is_some() && !matches!(self.status, Status::Failed(_))
+    }
+
+    fn advance_to(&mut self, t: f64) {
+        let Some(sim) = &mut self.sim else { return };
+        if let Err(e) = sim.advance_to(t) {
+            let message = e.to_string();
+            self.fail(message);
+            return;
+        }
+        self.record();
+    }
+
+    /// Runs the gas for about `budget` of wall-clock time, as fast as
+    /// allowed by the speed setting (`elapsed`: wall time since the last
+    /// call, for real-time pacing).
+    pub fn run_for(&mut self, budget: Duration, elapsed: Duration) {
+        if !self.is_running() {
+            return;
+        }
+        let sim = self.sim.as_ref().expect("running");
+        let t0 = sim.time();
+        let target = match self.speed {
+            Some(speed) => t0 + speed * elapsed.as_secs_f64().min(0.1),
+            None => {
+                // aim at `budget` of work from the recent collision rate
+                let per_second = self.collisions_per_s.max(1e5);
+                let n = self.params.n as f64;
+                let rate = self
+                    .params
+                    .mean_field()
+                    .collision_frequency(sim.temperature().max(1e-300))
+                    * n
+                    / 2.0;
+                let dt = per_second * budget.as_secs_f64() / rate.max(1e-300);
+                t0 + dt.clamp(1e-9, 1.0)
+            }
+        };
+        // never more than one driving period per chunk, so the window sees
+        // the gas often
+        let chunk = target.min(t0 + 10.0 * self.step_length());
+        self.advance_to(chunk);
+    }
+
+    fn record(&mut self) {
+        let Some(sim) = &self.sim else { return };
+        let point = [sim.time(), sim.temperature()];
+        if self.history_skip == 0 {
+            self.history.push(point);
+            if self.history.len() >= HISTORY {
+                // thin: keep every other point and halve the rate
+                let kept: Vec<[f64; 2]> = self.history.iter().step_by(2).copied().collect();
+                self.history = kept;
+                self.history_stride *= 2;
+            }
+        }
+        self.history_skip = (self.history_skip + 1) % self.history_stride;
+        // velocity distribution, relative to the rms component
+        let v = sim.velocities();
+        let n = v.len() as f64;
+        let mean = v.iter().map(|w| w[0]).sum::<f64>() / n;
+        let var = v.iter().map(|w| (w[0] - mean).powi(2)).sum::<f64>() / n;
+        if var > 0.0 && var.is_finite() {
+            let sd = var.sqrt();
+            for w in &v {
+                self.histogram.add((w[0] - mean) / sd);
+            }
+            self.samples += v.len() as u64;
+        }
+        // rates
+        let now = Instant::now();
+        let (since, collisions, sim_time) = self.rate_clock;
+        let wall = now.duration_since(since).as_secs_f64();
+        if wall > 0.5 {
+            let c = sim.tallies().counts.collisions;
+            self.collisions_per_s = c.saturating_sub(collisions) as f64 / wall;
+            self.real_time_factor = (sim.time() - sim_time).max(0.0) / wall;
+            self.rate_clock = (now, c, sim.time());
+        }
+    }
+
+    fn distribution(&self) -> Option<VelocityDistribution> {
+        if self.samples == 0 {
+            return None;
+        }
+        let h = &self.histogram;
+        let centers: Vec<f64> = (0..h.counts().len())
+            .map(|k| {
+                let (lo, hi) = h.edges(k);
+                0.5 * (lo + hi)
+            })
+            .collect();
+        let density = h.density();
+        let counts = h.counts().to_vec();
+        let fit =
+            fit_stretched_exponential(&centers, &density, &counts, 0.0, 5, Weighting::Unweighted);
+        Some(VelocityDistribution {
+            centers,
+            density,
+            counts,
+            samples: self.samples,
+            fit,
+        })
+    }
+
+    /// The snapshot of the present state.
+    pub fn snapshot(&self) -> Option<Snapshot> {
+        let sim = self.sim.as_ref()?;
+        let positions = sim.positions();
+        let g = sim.geometry();
+        let color_data = match self.color_mode {
+            ColorMode::Uniform => Vec::new(),
+            ColorMode::Speed => {
+                let v = sim.velocities();
+                let rms = (v.iter().map(|w| w[0] * w[0] + w[1] * w[1]).sum::<f64>()
+                    / v.len() as f64)
+                    .sqrt();
+                v.iter()
+                    .map(|w| {
+                        if rms > 0.0 {
+                            w[0].hypot(w[1]) / rms
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect()
+            }
+            ColorMode::Structure => local_hexatic_order(&positions, g.side, 2.0 * g.radius),
+        };
+        let t = sim.tallies();
+        Some(Snapshot {
+            params: self.params.clone(),
+            time: sim.time(),
+            temperature: sim.temperature(),
+            side: g.side,
+            radius: g.radius,
+            positions,
+            color_data,
+            color_mode: self.color_mode,
+            collisions: t.counts.collisions,
+            tc_activations: t.counts.tc_activations,
+            collisions_per_s: if self.is_running() {
+                self.collisions_per_s
+            } else {
+                0.0
+            },
+            real_time_factor: if self.is_running() {
+                self.real_time_factor
+            } else {
+                0.0
+            },
+            history: self.history.clone(),
+            change: self.change,
+            distribution: self.distribution(),
+            status: self.status.clone(),
+            engine: EngineSettings {
+                restitution: sim.restitution(),
+                delta: sim.driving().map(|d| d.delta),
+                kick_std: sim.driving().map(|d| d.kick_std),
+            },
+        })
+    }
+}
+
+/// The window's ends of the simulation thread.
+pub struct SimulationHandle {
+    /// Commands to the simulation.
+    pub commands: Sender<Command>,
+    /// Snapshots from it (newest wins).
+    pub snapshots: Arc<Mailbox<Snapshot>>,
+    thread: Option<JoinHandle<()>>,
+}
+
+impl SimulationHandle {
+    /// Asks the thread to end and waits for it.
+    pub fn stop(&mut self) {
+        let _ = self.commands.send(Command::Quit);
+        if let Some(t) = self.thread.take() {
+            let _ = t.join();
+        }
+    }
+}
+
+impl Drop for SimulationHandle {
+    fn drop(&mut self) {
+        self.stop();
+    }
+}
+
+/// Time between published snapshots.
+pub const PUBLISH_EVERY: Duration = Duration::from_millis(15);
+
+/// Starts the simulation thread for `params`.
+pub fn spawn(params: Params) -> SimulationHandle {
+    let (tx, rx) = channel();
+    let mailbox = Arc::new(Mailbox::new());
+    let out = Arc::clone(&mailbox);
+    let thread = std::thread::Builder::new()
+        .name("simulation".into())
+        .spawn(move || run(params, rx, out))
+        .expect("the simulation thread starts");
+    SimulationHandle {
+        commands: tx,
+        snapshots: mailbox,
+        thread: Some(thread),
+    }
+}
+
+/// The thread's body: commands first, then a slice of simulation, then a
+/// snapshot; a panic in the engine becomes a failure shown in the window.
+fn run(params: Params, commands: Receiver<Command>, out: Arc<Mailbox<Snapshot>>) {
+    let mut worker = Worker::new(params);
+    let mut pending: Option<Snapshot> = None;
+    let mut last_publish = Instant::now() - PUBLISH_EVERY;
+    let mut last_run = Instant::now();
+    let mut first = true;
+    loop {
+        // 1. every command that has arrived, in order
+        loop {
+            match commands.try_recv() {
+                Ok(c) => {
+                    let keep_going = catch_unwind(AssertUnwindSafe(|| worker.apply(c)));
+                    match keep_going {
+                        Ok(true) => {}
+                        Ok(false) => return,
+                        Err(p) => worker.fail(panic_message(p)),
+                    }
+                    pending = None;
+                    last_publish = Instant::now() - PUBLISH_EVERY;
+                }
+                Err(TryRecvError::Empty) => break,
+                Err(TryRecvError::Disconnected) => return,
+            }
+        }
+        if first {
+            first = false;
+            if let Err(p) = catch_unwind(AssertUnwindSafe(|| worker.reset())) {
+                worker.fail(panic_message(p));
+            }
+            last_publish = Instant::now() - PUBLISH_EVERY;
+        }
+        // 2. a slice of simulated time
+        let elapsed = last_run.elapsed();
+        last_run = Instant::now();
+        if worker.is_running() {
+            if let Err(p) =
+                catch_unwind(AssertUnwindSafe(|| worker.run_for(PUBLISH_EVERY, elapsed)))
+            {
+                worker.fail(panic_message(p));
+            }
+        } else {
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        // 3. the newest state for the window
+        if last_publish.elapsed() >= PUBLISH_EVERY || pending.is_some() {
+            let snap = match pending.take() {
+                Some(s) if !worker.is_running() => Some(s),
+                _ => worker.snapshot(),
+            };
+            if let Some(s) = snap
+                && let Err(back) = out.try_publish(s)
+            {
+                pending = Some(back);
+            }
+            last_publish = Instant::now();
+        }
+        if worker.speed.is_some() && worker.is_running() {
+            std::thread::sleep(Duration::from_millis(2));
+        }
+    }
+}
+
+fn panic_message(p: Box<dyn std::any::Any + Send>) -> String {
+    let what = p
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| p.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".into());
+    format!("the simulation crashed: {what}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::Preset;
+
+    fn small() -> Params {
+        Params {
+            n: 100,
+            ..Preset::find("fig3").unwrap().params()
+        }
+    }
+
+    #[test]
+    fn commands_apply_in_order_and_live_changes_reach_the_engine() {
+        let mut w = Worker::new(small());
+        w.reset();
+        assert_eq!(w.status(), &Status::Running);
+        for c in [
+            Command::SetRestitution(0.5),
+            Command::SetRestitution(0.8),
+            Command::SetDelta(0.5),
+            Command::SetDrivingRate(2.0),
+        ] {
+            assert!(w.apply(c));
+        }
+        let sim = w.simulation().unwrap();
+        assert_eq!(sim.restitution(), 0.8);
+        let d = sim.driving().unwrap();
+        assert_eq!(d.delta, 0.5);
+        let expected = Params {
+            r: 0.8,
+            delta: 0.5,
+            h_dr: 2.0,
+            ..small()
+        };
+        assert_eq!(d.kick_std, expected.kick_std());
+        assert!(!w.apply(Command::Quit));
+    }
+
+    #[test]
+    fn runaway_driving_is_reported_and_pauses() {
+        let mut w = Worker::new(small());
+        w.reset();
+        w.apply(Command::SetDelta(2.0));
+        w.run_for(Duration::from_millis(5), Duration::from_millis(5));
+        match w.status() {
+            Status::Failed(m) => assert!(m.contains("3/2"), "{m}"),
+            s => panic!("{s:?}"),
+        }
+        assert!(!w.is_running());
+        // resuming does not run a failed simulation; a reset does
+        w.apply(Command::SetPaused(false));
+        assert!(!w.is_running());
+        w.apply(Command::SetDelta(1.0));
+        w.apply(Command::Reset(Box::new(small())));
+        w.apply(Command::SetPaused(false));
+        assert!(w.is_running());
+    }
+
+    #[test]
+    fn step_advances_one_driving_period_and_pauses() {
+        let mut w = Worker::new(small());
+        w.reset();
+        let t0 = w.simulation().unwrap().time();
+        w.apply(Command::Step);
+        let t1 = w.simulation().unwrap().time();
+        assert!((t1 - t0 - 1.0 / small().f_dr).abs() < 1e-12);
+        assert!(!w.is_running());
+        assert_eq!(w.snapshot().unwrap().status, Status::Paused);
+    }
+
+    #[test]
+    fn the_thread_publishes_snapshots_and_obeys_commands() {
+        let mut h = spawn(small());
+        h.commands.send(Command::SetRestitution(0.7)).unwrap();
+        h.commands
+            .send(Command::SetColorMode(ColorMode::Speed))
+            .unwrap();
+        let deadline = Instant::now() + Duration::from_secs(20);
+        let mut seen = None;
+        while Instant::now() < deadline {
+            if let Some(s) = h.snapshots.take()
+                && s.params.r == 0.7
+                && s.color_mode == ColorMode::Speed
+                && s.time > 0.0
+            {
+                seen = Some(s);
+                break;
+            }
+            std::thread::sleep(Duration::from_millis(5));
+        }
+        let s = seen.expect("a snapshot with the change arrived");
+        assert_eq!(s.positions.len(), 100);
+        assert_eq!(s.color_data.len(), 100);
+        assert!(s.temperature.is_finite());
+        h.stop();
+    }
+}

@@ -1,0 +1,140 @@
+//! `granular-gas [flags]` with no subcommand: the interactive window, or a
+//! headless snapshot where no window can be opened.
+
+use std::path::PathBuf;
+
+use clap::Args;
+
+use super::snapshot::ColorArg;
+use super::{Failure, SimArgs};
+use crate::app::window::{WindowError, WindowOptions, run_window};
+use crate::experiment::files;
+use crate::picture::{self, ColorMode};
+use crate::render::Gpu;
+use crate::render::color::Palette;
+
+/// Flags of the interactive window.
+#[derive(Args, Debug, Default)]
+pub struct GuiArgs {
+    #[command(flatten)]
+    sim: SimArgs,
+    /// Draw this many frames, then close (for scripts and tests)
+    #[arg(long, value_name = "N")]
+    frames: Option<u64>,
+    /// With --frames: save what the window showed in its last frame as this PNG
+    #[arg(long, value_name = "FILE.png", requires = "frames")]
+    screenshot: Option<PathBuf>,
+    /// Change a live parameter at the third frame as its slider would: r=VALUE, delta=VALUE or h_dr=VALUE (repeatable)
+    #[arg(long, value_name = "NAME=VALUE")]
+    live: Vec<String>,
+    /// Colour mode to start with
+    #[arg(long, value_enum)]
+    color: Option<ColorArg>,
+    /// Large interface scale (for a classroom)
+    #[arg(long)]
+    large: bool,
+    /// Projector colours: light background, high contrast
+    #[arg(long)]
+    projector: bool,
+    /// Start in fullscreen
+    #[arg(long)]
+    fullscreen: bool,
+}
+
+/// File the no-display fallback writes.
+pub const FALLBACK_SNAPSHOT: &str = "granular-gas-snapshot.png";
+
+fn parse_live(items: &[String]) -> Result<Vec<(String, f64)>, Failure> {
+    items
+        .iter()
+        .map(|item| {
+            let (name, value) = item.split_once('=').ok_or_else(|| {
+                Failure::Input(format!("--live {item:?}: expected NAME=VALUE, e.g. r=0.8"))
+            })?;
+            let v: f64 = value.trim().parse().map_err(|_| {
+                Failure::Input(format!("--live {item:?}: {value:?} is not a number"))
+            })?;
+            let (ok, range) = match name.trim() {
+                "r" => ((0.0..=1.0).contains(&v), "[0, 1]"),
+                "delta" => (v.is_finite(), "finite"),
+                "h_dr" | "h-dr" => (v.is_finite() && v >= 0.0, "[0, ∞)"),
+                other => {
+                    return Err(Failure::Input(format!(
+                        "--live {other:?}: the live parameters are r, delta and h_dr"
+                    )));
+                }
+            };
+            if !ok {
+                return Err(Failure::Input(format!(
+                    "--live {name} = {v} is outside the allowed range {range}"
+                )));
+            }
+            Ok((name.trim().to_string(), v))
+        })
+        .collect()
+}
+
+pub fn gui(a: &GuiArgs) -> Result<(), Failure> {
+    let params = a.sim.params().map_err(|e| Failure::Input(e.to_string()))?;
+    params
+        .validate()
+        .map_err(|e| Failure::Input(format!("invalid parameter: {e}")))?;
+    if let Some(p) = &a.screenshot {
+        files::check_writable(p)?;
+    }
+    if a.frames == Some(0) {
+        return Err(Failure::Input(
+            "--frames = 0: draw at least one frame".into(),
+        ));
+    }
+    let live = parse_live(&a.live)?;
+    let color_mode: ColorMode = a.color.map_or(ColorMode::Uniform, Into::into);
+    let options = WindowOptions {
+        params: params.clone(),
+        preset: a.sim.preset.clone(),
+        frames: a.frames,
+        screenshot: a.screenshot.clone(),
+        live,
+        large: a.large,
+        projector: a.projector,
+        fullscreen: a.fullscreen,
+        color_mode,
+    };
+    match run_window(options) {
+        Ok(report) => {
+            if a.frames.is_some() {
+                println!(
+                    "{}",
+                    serde_json::to_string(&report).expect("report serialises")
+                );
+            }
+            Ok(())
+        }
+        Err(WindowError::NoDisplay(why)) => {
+            eprintln!("no display ({why}): rendering a headless snapshot instead");
+            let out = super::progress::run_with_progress(&params)?;
+            let gpu = Gpu::headless().map_err(|e| Failure::Input(e.to_string()))?;
+            let palette = if a.projector {
+                Palette::PROJECTOR
+            } else {
+                Palette::PAPER
+            };
+            let caption = format!(
+                "N = {}, ν = {}, r = {}, δ = {}, H_dr = {} 1/s, t = {} s",
+                params.n, params.nu, params.r, params.delta, params.h_dr, params.t_end
+            );
+            let img =
+                picture::snapshot(&gpu, &out.final_state, color_mode, &palette, 1024, &caption)
+                    .map_err(|e| Failure::Input(e.to_string()))?;
+            let png = super::encode_png(&img)
+                .map_err(|e| Failure::Input(format!("PNG encoding failed: {e}")))?;
+            let path = PathBuf::from(FALLBACK_SNAPSHOT);
+            files::write_atomically(&path, |w| w.write_all(&png))?;
+            eprintln!(
+                "wrote {FALLBACK_SNAPSHOT}; for more pictures use `granular-gas snapshot --preset NAME --out FILE.png`"
+            );
+            Ok(())
+        }
+        Err(e) => Err(Failure::Input(e.to_string())),
+    }
+}
