@@ -337,9 +337,14 @@ impl Simulation {
             // A live change of delta or H_dr keeps the kick schedule.
             return;
         }
+        self.schedule_kicks();
+    }
+
+    /// Puts the next kick one driving period from now.
+    fn schedule_kicks(&mut self) {
         self.kick_origin = self.time;
         self.kicks_since_origin = 0;
-        self.next_kick = match driving {
+        self.next_kick = match self.driving {
             Some(d) => self.time + d.period,
             None => f64::INFINITY,
         };
@@ -366,7 +371,7 @@ impl Simulation {
         self.energy_clock = 0.0;
         self.watch_start = 0.0;
         self.watch_events = 0;
-        self.set_driving(self.driving);
+        self.schedule_kicks();
         self.predict_all();
     }
 
@@ -964,6 +969,41 @@ mod tests {
         // (m/4)(1 - e^2) v_n^2 with v_n = 2
         assert!((lost - 0.25 * 0.75 * 4.0).abs() < 1e-14);
         assert!((s.tallies().dissipated - lost).abs() < 1e-14);
+    }
+
+    #[test]
+    fn kicks_start_one_period_after_switch_on_and_live_changes_keep_the_schedule() {
+        let mut s = two_disks(0.1);
+        let d = Driving {
+            delta: 0.0,
+            kick_std: 0.01,
+            v_r: 1.0,
+            v_floor: 1e-3,
+            period: 0.25,
+        };
+        s.set_driving(Some(d));
+        s.advance_to(0.6).unwrap();
+        s.restart_clock();
+        s.advance_to(0.24).unwrap();
+        assert_eq!(
+            s.tallies().counts.kicks,
+            2,
+            "kicks at 0.25 and 0.5 before the restart"
+        );
+        s.advance_to(0.26).unwrap();
+        assert_eq!(
+            s.tallies().counts.kicks,
+            3,
+            "first kick one period after the restart"
+        );
+        s.advance_to(0.3).unwrap();
+        s.set_driving(Some(Driving { delta: 0.5, ..d }));
+        s.advance_to(0.51).unwrap();
+        assert_eq!(
+            s.tallies().counts.kicks,
+            4,
+            "the live change kept the kick at 0.5"
+        );
     }
 
     #[test]
