@@ -653,13 +653,13 @@ impl Simulation {
             let (nx, sx) = self.cells.neighbour(cx, step);
             for oy in -1..=1 {
                 let (ny, sy) = self.cells.neighbour(cy, oy);
-                self.scan(i, &me, self.cells.index(nx, ny), [sx, sy], &mut best);
+                self.scan(&me, self.cells.index(nx, ny), [sx, sy], &mut best);
             }
         } else {
             let (ny, sy) = self.cells.neighbour(cy, step);
             for ox in -1..=1 {
                 let (nx, sx) = self.cells.neighbour(cx, ox);
-                self.scan(i, &me, self.cells.index(nx, ny), [sx, sy], &mut best);
+                self.scan(&me, self.cells.index(nx, ny), [sx, sy], &mut best);
             }
         }
         self.store(i, &me, best);
@@ -723,7 +723,7 @@ impl Simulation {
             let (ny, sy) = self.cells.neighbour(cy, oy);
             for ox in -1..=1 {
                 let (nx, sx) = self.cells.neighbour(cx, ox);
-                self.scan(i, &me, self.cells.index(nx, ny), [sx, sy], &mut best);
+                self.scan(&me, self.cells.index(nx, ny), [sx, sy], &mut best);
             }
         }
         self.store(i, &me, best);
@@ -732,7 +732,7 @@ impl Simulation {
     /// Earliest contact of disk `i` (state `me`, at the present) with the
     /// disks of cell `c`, whose positions are shifted by `shift` (m).
     #[inline(always)]
-    fn scan(&self, i: usize, me: &Disk, c: usize, shift: [f64; 2], best: &mut (f64, u32)) {
+    fn scan(&self, me: &Disk, c: usize, shift: [f64; 2], best: &mut (f64, u32)) {
         let now = self.time;
         for &k in self.cells.members(c) {
             let o = &self.disks[k as usize];
@@ -748,7 +748,6 @@ impl Simulation {
                 *best = (t, k);
             }
         }
-        let _ = i;
     }
 
     /// Stores disk `i`'s best collision `(delay, partner)` and its next

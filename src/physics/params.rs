@@ -361,7 +361,9 @@ pub const PRESETS: &[Preset] = &[
         delta: 1.0,
         h_dr: 1.0,
         f_dr: 67.0,
-        t_end: 60.0,
+        // T(t) and the crystalline fraction stop drifting after ~180 s
+        // (docs/snapshots.md), later than at r = 0.97 (~40 s).
+        t_end: 200.0,
     },
     Preset {
         name: "fig3",
