@@ -150,3 +150,46 @@ fn bad_outputs_and_inputs_fail_cleanly_and_leave_nothing() {
         .collect();
     assert_eq!(left.len(), 1, "only garbage.csv: {left:?}");
 }
+
+#[test]
+fn snapshot_renders_a_frame_of_a_trajectory() {
+    let dir = scratch("xyz");
+    let xyz = dir.join("t.xyz");
+    let png = dir.join("f.png");
+    let o = granular_gas(&[
+        "run",
+        "--preset",
+        "fig3",
+        "--t-end",
+        "1",
+        "--trajectory",
+        xyz.to_str().unwrap(),
+        "--every",
+        "0.5",
+    ]);
+    assert!(o.status.success(), "{}", err(&o));
+    let o = granular_gas(&[
+        "snapshot",
+        "--from",
+        xyz.to_str().unwrap(),
+        "--frame",
+        "1",
+        "--size",
+        "200",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", err(&o));
+    assert_eq!(image::open(&png).unwrap().width(), 200);
+    let o = granular_gas(&[
+        "snapshot",
+        "--from",
+        xyz.to_str().unwrap(),
+        "--frame",
+        "9",
+        "--out",
+        png.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(err(&o).contains("frames 0 to 2"), "{}", err(&o));
+}

@@ -4,7 +4,7 @@ use serde::Serialize;
 
 /// Histogram of a real variable over `[lo, hi)` in equal bins, counting the
 /// samples that fall outside.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
 pub struct Histogram {
     lo: f64,
     hi: f64,
@@ -75,7 +75,7 @@ impl Histogram {
 }
 
 /// Running sums for the exact mean, variance and kurtosis of a sample.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, serde::Deserialize)]
 pub struct Moments {
     n: u64,
     s1: f64,

@@ -97,6 +97,47 @@ impl SimArgs {
     }
 }
 
+impl SimArgs {
+    /// The flags given that disagree with `p` (the parameters of a
+    /// checkpoint), as readable lines; empty when nothing contradicts.
+    pub fn contradictions(&self, p: &Params) -> Vec<String> {
+        let mut out = Vec::new();
+        if let Some(name) = &self.preset {
+            match Preset::find(name) {
+                None => out.push(format!("--preset {name}: no such preset")),
+                Some(preset) => {
+                    let q = preset.params();
+                    if (q.n, q.nu, q.r, q.delta, q.h_dr, q.f_dr)
+                        != (p.n, p.nu, p.r, p.delta, p.h_dr, p.f_dr)
+                    {
+                        out.push(format!("--preset {name} describes another scene"));
+                    }
+                }
+            }
+        }
+        macro_rules! check {
+            ($($field:ident => $flag:literal),*) => { $(
+                if let Some(v) = self.$field && v != p.$field {
+                    out.push(format!("{} {} (the checkpoint has {})", $flag, v, p.$field));
+                }
+            )* };
+        }
+        check!(n => "--n", nu => "--nu", r => "--r", delta => "--delta", h_dr => "--h-dr",
+            f_dr => "--f-dr", a => "--a", m => "--m", v_r => "--v-r", v_floor => "--v-floor",
+            t_c => "--t-c", seed => "--seed", t_end => "--t-end");
+        macro_rules! check_optional {
+            ($($field:ident => $flag:literal),*) => { $(
+                if let Some(v) = self.$field && Some(v) != p.$field {
+                    out.push(format!("{} {} (the checkpoint has {:?})", $flag, v, p.$field));
+                }
+            )* };
+        }
+        check_optional!(t0 => "--t0", t_equil => "--t-equil", sample => "--sample",
+            transient => "--transient");
+        out
+    }
+}
+
 /// The preset table as text, for `granular-gas presets`.
 pub fn preset_table() -> String {
     let mut s = String::new();

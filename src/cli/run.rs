@@ -6,7 +6,11 @@ use clap::Args;
 
 use super::{Failure, SimArgs};
 use crate::experiment::files::{self, FileError};
-use crate::experiment::run::{Report, RunError};
+use std::time::Instant;
+
+use crate::experiment::checkpoint::{self, CheckpointError};
+use crate::experiment::run::{Progress, Report, RunError, RunState};
+use crate::experiment::trajectory::TrajectoryWriter;
 
 /// Flags of `granular-gas run`.
 #[derive(Args, Debug)]
@@ -25,6 +29,21 @@ pub struct RunArgs {
     /// Write the steady-state histogram of v_x (columns v_lo,v_hi,count,density) to this CSV file
     #[arg(long, value_name = "FILE.csv")]
     hist: Option<PathBuf>,
+    /// Write an extended-XYZ trajectory (OVITO, ASE) with a frame every --every seconds
+    #[arg(long, value_name = "FILE.xyz", requires = "every")]
+    trajectory: Option<PathBuf>,
+    /// Simulated time between trajectory frames, s
+    #[arg(long, value_name = "SECONDS", requires = "trajectory")]
+    every: Option<f64>,
+    /// Write the complete state to this file every --checkpoint-every seconds (atomically)
+    #[arg(long, value_name = "FILE", requires = "checkpoint_every")]
+    checkpoint: Option<PathBuf>,
+    /// Simulated time between checkpoints, s
+    #[arg(long, value_name = "SECONDS", requires = "checkpoint")]
+    checkpoint_every: Option<f64>,
+    /// Continue the run saved in this checkpoint (to its t_end), bit for bit
+    #[arg(long, value_name = "FILE")]
+    resume: Option<PathBuf>,
 }
 
 impl From<FileError> for Failure {
@@ -42,17 +61,107 @@ impl From<RunError> for Failure {
     }
 }
 
+fn positive_interval(flag: &str, v: Option<f64>, t_end: f64) -> Result<Option<f64>, Failure> {
+    match v {
+        Some(dt) if !(dt.is_finite() && dt > 0.0 && dt <= t_end) => Err(Failure::Input(format!(
+            "{flag} = {dt} is outside the allowed range (0, t_end = {t_end}] s"
+        ))),
+        other => Ok(other),
+    }
+}
+
+impl From<CheckpointError> for Failure {
+    fn from(e: CheckpointError) -> Self {
+        Failure::Input(e.to_string())
+    }
+}
+
 pub fn run(a: &RunArgs) -> Result<(), Failure> {
-    let params = a.sim.params().map_err(|e| Failure::Input(e.to_string()))?;
-    params
-        .validate()
-        .map_err(|e| Failure::Input(format!("invalid parameter: {e}")))?;
-    let outputs = [&a.trace, &a.dump, &a.hist];
+    let outputs = [&a.trace, &a.dump, &a.hist, &a.checkpoint];
     for path in outputs.into_iter().flatten() {
         files::check_writable(path)?;
     }
-
-    let out = super::progress::run_with_progress(&params)?;
+    let started = Instant::now();
+    let mut state = match &a.resume {
+        Some(path) => {
+            let state = checkpoint::load(path)?;
+            let wrong = a.sim.contradictions(&state.params);
+            if !wrong.is_empty() {
+                return Err(Failure::Input(format!(
+                    "flags contradict the checkpoint {}: {}; --resume continues with the checkpoint's own parameters",
+                    path.display(),
+                    wrong.join("; ")
+                )));
+            }
+            state
+        }
+        None => {
+            let params = a.sim.params().map_err(|e| Failure::Input(e.to_string()))?;
+            params
+                .validate()
+                .map_err(|e| Failure::Input(format!("invalid parameter: {e}")))?;
+            let mut progress = super::progress::Bar::new(params.t_end);
+            RunState::start(&params, &mut |p| progress.update(p))?
+        }
+    };
+    let t_end = state.params.t_end;
+    let every = positive_interval("--every", a.every, t_end)?;
+    let checkpoint_every = positive_interval("--checkpoint-every", a.checkpoint_every, t_end)?;
+    if let Some(p) = &a.trajectory
+        && a.resume.is_none()
+    {
+        files::check_writable(p)?;
+    }
+    let mut trajectory = match (&a.trajectory, &a.resume) {
+        (Some(p), None) => Some(TrajectoryWriter::create(p)?),
+        (Some(p), Some(_)) if p.exists() => Some(TrajectoryWriter::resume(p, state.time())?),
+        (Some(p), Some(_)) => Some(TrajectoryWriter::create(p)?),
+        (None, _) => None,
+    };
+    // next frame and checkpoint times: the multiples of their intervals
+    // after now (a fresh run also writes the frame at t = 0)
+    let after = |dt: f64, t: f64| ((t / dt + 1e-9).floor() + 1.0) * dt;
+    let mut next_frame = every.map(|dt| {
+        if a.resume.is_none() {
+            0.0
+        } else {
+            after(dt, state.time())
+        }
+    });
+    let mut next_checkpoint = checkpoint_every.map(|dt| after(dt, state.time()));
+    let mut bar = super::progress::Bar::new(t_end);
+    loop {
+        // frames falling before the next sample are written at their own time
+        while let (Some(tf), Some(dt), Some(w)) = (next_frame, every, trajectory.as_mut()) {
+            let next_sample = state.next_sample_time().unwrap_or(t_end);
+            if tf > next_sample + 1e-12 * t_end || tf > t_end * (1.0 + 1e-12) {
+                break;
+            }
+            state
+                .sim
+                .advance_to(tf.min(t_end))
+                .map_err(RunError::from)?;
+            w.write_frame(&state.current(), state.frame_info())?;
+            next_frame = Some(tf + dt);
+        }
+        if state.is_done() {
+            break;
+        }
+        state.step()?;
+        bar.update(Progress::Running(state.time()));
+        if let (Some(tc), Some(dt), Some(path)) = (next_checkpoint, checkpoint_every, &a.checkpoint)
+            && state.time() >= tc - 1e-12 * t_end
+        {
+            let elapsed = started.elapsed().as_secs_f64();
+            state.add_wall_time(elapsed);
+            let saved = checkpoint::save(path, &state);
+            state.add_wall_time(-elapsed);
+            saved?;
+            next_checkpoint = Some(after(dt, state.time()));
+        }
+    }
+    bar.finish();
+    let out = state.finish(started.elapsed().as_secs_f64());
 
     if let Some(p) = &a.trace {
         files::write_trace(p, &out.trace)?;

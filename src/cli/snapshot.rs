@@ -49,9 +49,13 @@ pub struct SnapshotArgs {
     /// The PNG file to write
     #[arg(long, value_name = "FILE.png")]
     out: PathBuf,
-    /// Render this state (written by `run --dump`) instead of simulating
-    #[arg(long, value_name = "FILE.csv")]
+    /// Render this state instead of simulating: a CSV written by `run --dump`,
+    /// or an extended-XYZ trajectory written by `run --trajectory`
+    #[arg(long, value_name = "FILE.csv|FILE.xyz")]
     from: Option<PathBuf>,
+    /// With --from FILE.xyz: the frame to render, from 0 [default: the last complete one]
+    #[arg(long, value_name = "K", requires = "from")]
+    frame: Option<usize>,
     /// Image side in pixels
     #[arg(long, value_name = "PIXELS", default_value_t = 1024)]
     size: u32,
@@ -81,7 +85,20 @@ pub fn snapshot(a: &SnapshotArgs) -> Result<(), Failure> {
                     "--from renders a saved state: simulation flags cannot be given with it".into(),
                 ));
             }
-            let state = files::read_dump(path)?;
+            let is_xyz = path
+                .extension()
+                .is_some_and(|e| e.eq_ignore_ascii_case("xyz") || e.eq_ignore_ascii_case("extxyz"));
+            if a.frame.is_some() && !is_xyz {
+                return Err(Failure::Input(
+                    "--frame picks a frame of an .xyz trajectory; a CSV dump holds one state"
+                        .into(),
+                ));
+            }
+            let state = if is_xyz {
+                crate::experiment::trajectory::read_frame(path, a.frame)?
+            } else {
+                files::read_dump(path)?
+            };
             let caption = format!(
                 "{}: N = {}, t = {:.4} s",
                 path.file_name()

@@ -105,15 +105,27 @@ pub fn write_atomically(
 }
 
 /// Writes the temperature trace:
-/// `t,T,collisions,T_mf_ode,T_interval,crystal_fraction`.
+/// `t,T,collisions,T_mf_ode,T_interval,crystal_fraction,E_kin,E_dissipated,E_injected`
+/// (energies in J, cumulative since switch-on).
 pub fn write_trace(path: &Path, trace: &[TraceRow]) -> Result<(), FileError> {
     write_atomically(path, |w| {
-        writeln!(w, "t,T,collisions,T_mf_ode,T_interval,crystal_fraction")?;
+        writeln!(
+            w,
+            "t,T,collisions,T_mf_ode,T_interval,crystal_fraction,E_kin,E_dissipated,E_injected"
+        )?;
         for r in trace {
             writeln!(
                 w,
-                "{},{},{},{},{},{}",
-                r.t, r.temperature, r.collisions, r.t_mf_ode, r.t_interval, r.crystal_fraction
+                "{},{},{},{},{},{},{},{},{}",
+                r.t,
+                r.temperature,
+                r.collisions,
+                r.t_mf_ode,
+                r.t_interval,
+                r.crystal_fraction,
+                r.kinetic_energy,
+                r.dissipated,
+                r.injected
             )?;
         }
         Ok(())

@@ -11,7 +11,7 @@ use std::time::Instant;
 
 use rand::SeedableRng;
 use rand_pcg::Pcg64Mcg;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use crate::analysis::blocking::{BlockEstimate, block_average};
@@ -56,7 +56,7 @@ pub enum Progress {
 }
 
 /// One row of the temperature trace.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct TraceRow {
     /// Time after switch-on, s.
     pub t: f64,
@@ -72,6 +72,12 @@ pub struct TraceRow {
     /// Fraction of disks in crystalline order at `t`
     /// ([`crystalline_fraction`]): the cluster measure.
     pub crystal_fraction: f64,
+    /// Kinetic energy at `t`, J.
+    pub kinetic_energy: f64,
+    /// Energy lost in collisions since switch-on, J.
+    pub dissipated: f64,
+    /// Energy put in by kicks since switch-on, J.
+    pub injected: f64,
 }
 
 /// The disks at the end of a run.
@@ -277,176 +283,315 @@ fn crystal(sim: &Simulation) -> f64 {
     ))
 }
 
-/// Runs `params` through the protocol and measures.
-pub fn run(params: &Params, progress: &mut dyn FnMut(Progress)) -> Result<RunOutput, RunError> {
-    let started = Instant::now();
-    params.validate()?;
-    if params.is_runaway_driving() {
-        return Err(EngineError::UnstableDriving {
-            delta: params.delta,
+/// A run in progress: everything needed to go on sampling and to report,
+/// serialisable as a whole (checkpoints: a restored state continues the run
+/// bit for bit).
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct RunState {
+    /// Parameters, defaults resolved.
+    pub params: Params,
+    lattice: Lattice,
+    /// The engine.
+    pub sim: Simulation,
+    equilibration_collisions: u64,
+    on: Tallies,
+    e_initial: f64,
+    times: Vec<f64>,
+    ode: Vec<f64>,
+    /// Samples taken so far (rows of the trace after the first).
+    next: usize,
+    trace: Vec<TraceRow>,
+    window: Option<(f64, Tallies)>,
+    steady: Vec<f64>,
+    histogram: Option<Histogram>,
+    moments: Moments,
+    last: Tallies,
+    last_t: f64,
+    /// Wall-clock seconds spent in earlier segments (before a resume).
+    wall_before: f64,
+}
+
+impl RunState {
+    /// Builds, equilibrates and switches on the gas of `params`.
+    pub fn start(params: &Params, progress: &mut dyn FnMut(Progress)) -> Result<Self, RunError> {
+        params.validate()?;
+        if params.is_runaway_driving() {
+            return Err(EngineError::UnstableDriving {
+                delta: params.delta,
+            }
+            .into());
         }
-        .into());
-    }
-    let params = resolved(params);
-    let (mut sim, lattice) = initial_simulation(&params)?;
-    equilibrate_and_switch_on(&mut sim, &params, progress)?;
-    let equilibration_collisions = sim.tallies().counts.collisions;
-
-    let mf = params.mean_field();
-    let n = params.n as f64;
-    let unit = sim.energy_unit();
-    let dt = params.sample_interval();
-    let transient = params.transient_time();
-    let t_end = params.t_end;
-    let samples = ((t_end / dt) - 1e-9).ceil().max(1.0) as usize;
-    let times: Vec<f64> = (1..=samples).map(|k| (k as f64 * dt).min(t_end)).collect();
-
-    let on = sim.tallies();
-    let e_initial = sim.kinetic_energy();
-    let t_start = e_initial / unit;
-    let mut ode_times = vec![0.0];
-    ode_times.extend_from_slice(&times);
-    let ode = mf.solve(t_start, &ode_times);
-    let mut trace = Vec::with_capacity(samples + 1);
-    trace.push(TraceRow {
-        t: 0.0,
-        temperature: t_start,
-        collisions: 0,
-        t_mf_ode: ode[0],
-        t_interval: t_start,
-        crystal_fraction: crystal(&sim),
-    });
-
-    let mut window: Option<(f64, Tallies)> = (transient <= 0.0).then_some((0.0, on));
-    let mut steady = Vec::new();
-    let mut histogram: Option<Histogram> = None;
-    let mut moments = Moments::default();
-    let mut last = on;
-    let mut last_t = 0.0;
-    for (k, &t) in times.iter().enumerate() {
-        sim.advance_to(t)?;
-        let now = sim.tallies();
-        let t_interval = (now.energy_time - last.energy_time) / ((t - last_t) * unit);
+        let params = resolved(params);
+        let (mut sim, lattice) = initial_simulation(&params)?;
+        equilibrate_and_switch_on(&mut sim, &params, progress)?;
+        let equilibration_collisions = sim.tallies().counts.collisions;
+        let mf = params.mean_field();
+        let unit = sim.energy_unit();
+        let dt = params.sample_interval();
+        let t_end = params.t_end;
+        let samples = ((t_end / dt) - 1e-9).ceil().max(1.0) as usize;
+        let times: Vec<f64> = (1..=samples).map(|k| (k as f64 * dt).min(t_end)).collect();
+        let on = sim.tallies();
+        let e_initial = sim.kinetic_energy();
+        let t_start = e_initial / unit;
+        let mut ode_times = vec![0.0];
+        ode_times.extend_from_slice(&times);
+        let ode = mf.solve(t_start, &ode_times);
+        let mut trace = Vec::with_capacity(samples + 1);
         trace.push(TraceRow {
+            t: 0.0,
+            temperature: t_start,
+            collisions: 0,
+            t_mf_ode: ode[0],
+            t_interval: t_start,
+            crystal_fraction: crystal(&sim),
+            kinetic_energy: e_initial,
+            dissipated: 0.0,
+            injected: 0.0,
+        });
+        let window = (params.transient_time() <= 0.0).then_some((0.0, on));
+        Ok(RunState {
+            params,
+            lattice,
+            sim,
+            equilibration_collisions,
+            on,
+            e_initial,
+            times,
+            ode,
+            next: 0,
+            trace,
+            window,
+            steady: Vec::new(),
+            histogram: None,
+            moments: Moments::default(),
+            last: on,
+            last_t: 0.0,
+            wall_before: 0.0,
+        })
+    }
+
+    /// Simulated time after switch-on, s.
+    pub fn time(&self) -> f64 {
+        self.sim.time()
+    }
+
+    /// Time of the next sample, if any is left.
+    pub fn next_sample_time(&self) -> Option<f64> {
+        self.times.get(self.next).copied()
+    }
+
+    /// The disks now.
+    pub fn current(&self) -> FinalState {
+        FinalState {
+            side: self.params.side(),
+            radius: self.params.a,
+            time: self.sim.time(),
+            positions: self.sim.positions(),
+            velocities: self.sim.velocities(),
+        }
+    }
+
+    /// Time, temperature and collisions now, for trajectory frames.
+    pub fn frame_info(&self) -> crate::experiment::trajectory::FrameInfo {
+        crate::experiment::trajectory::FrameInfo {
+            time: self.sim.time(),
+            temperature: self.sim.temperature(),
+            collisions: self.sim.tallies().counts.collisions - self.on.counts.collisions,
+        }
+    }
+
+    /// Whether every sample has been taken.
+    pub fn is_done(&self) -> bool {
+        self.next >= self.times.len()
+    }
+
+    /// The trace so far.
+    pub fn trace(&self) -> &[TraceRow] {
+        &self.trace
+    }
+
+    /// Adds wall-clock time spent on this run elsewhere (before a resume).
+    pub fn add_wall_time(&mut self, seconds: f64) {
+        self.wall_before += seconds;
+    }
+
+    /// Wall-clock seconds spent in earlier segments.
+    pub fn wall_time_before(&self) -> f64 {
+        self.wall_before
+    }
+
+    /// Advances to the next sample time and records it.
+    pub fn step(&mut self) -> Result<(), RunError> {
+        let Some(&t) = self.times.get(self.next) else {
+            return Ok(());
+        };
+        let k = self.next;
+        let sim = &mut self.sim;
+        sim.advance_to(t)?;
+        let unit = sim.energy_unit();
+        let now = sim.tallies();
+        let t_interval = (now.energy_time - self.last.energy_time) / ((t - self.last_t) * unit);
+        self.trace.push(TraceRow {
             t,
             temperature: sim.temperature(),
-            collisions: now.counts.collisions - on.counts.collisions,
-            t_mf_ode: ode[k + 1],
+            collisions: now.counts.collisions - self.on.counts.collisions,
+            t_mf_ode: self.ode[k + 1],
             t_interval,
-            crystal_fraction: crystal(&sim),
+            crystal_fraction: crystal(sim),
+            kinetic_energy: sim.kinetic_energy(),
+            dissipated: now.dissipated - self.on.dissipated,
+            injected: now.injected - self.on.injected,
         });
-        if window.is_some() {
-            steady.push(t_interval);
-            let h = histogram.get_or_insert_with(|| {
-                let w = HISTOGRAM_HALF_WIDTH * sim.temperature().sqrt() * params.v_r;
+        let t_end = self.params.t_end;
+        if self.window.is_some() {
+            self.steady.push(t_interval);
+            let v_r = self.params.v_r;
+            let h = self.histogram.get_or_insert_with(|| {
+                let w = HISTOGRAM_HALF_WIDTH * sim.temperature().sqrt() * v_r;
                 Histogram::new(-w, w, HISTOGRAM_BINS)
             });
             for d in sim.disks() {
                 h.add(d.vel[0]);
-                moments.add(d.vel[0]);
+                self.moments.add(d.vel[0]);
             }
-        } else if t >= transient - 1e-12 * t_end {
-            window = Some((t, now));
+        } else if t >= self.params.transient_time() - 1e-12 * t_end {
+            self.window = Some((t, now));
         }
-        last = now;
-        last_t = t;
-        progress(Progress::Running(t));
+        self.last = now;
+        self.last_t = t;
+        self.next += 1;
+        Ok(())
     }
 
-    let end = sim.tallies();
-    let blocking = block_average(&steady);
-    let (w_start, w_tallies) = window.unwrap_or((t_end, end));
-    let w_time = t_end - w_start;
-    let has_window = w_time > 0.0 && !steady.is_empty();
-    let energy_time = end.energy_time - w_tallies.energy_time;
-    let t_mean = has_window.then(|| energy_time / (w_time * unit));
-    let stationary = params.is_stationary();
-    let t_eq = blocking.filter(|_| stationary).map(|b| b.mean);
-    let t_mf = mf.steady_temperature();
-    let window_collisions = (end.counts.collisions - w_tallies.counts.collisions) as f64;
+    /// The report, trace, histogram and final state; `wall_s` is this
+    /// segment's wall-clock time.
+    pub fn finish(self, wall_s: f64) -> RunOutput {
+        let RunState {
+            params,
+            lattice,
+            sim,
+            equilibration_collisions,
+            on,
+            e_initial,
+            trace,
+            window,
+            steady,
+            histogram,
+            moments,
+            wall_before,
+            ..
+        } = self;
+        let wall_s = wall_s + wall_before;
+        let mf = params.mean_field();
+        let n = params.n as f64;
+        let unit = sim.energy_unit();
+        let t_end = params.t_end;
+        let end = sim.tallies();
+        let blocking = block_average(&steady);
+        let (w_start, w_tallies) = window.unwrap_or((t_end, end));
+        let w_time = t_end - w_start;
+        let has_window = w_time > 0.0 && !steady.is_empty();
+        let energy_time = end.energy_time - w_tallies.energy_time;
+        let t_mean = has_window.then(|| energy_time / (w_time * unit));
+        let stationary = params.is_stationary();
+        let t_eq = blocking.filter(|_| stationary).map(|b| b.mean);
+        let t_mf = mf.steady_temperature();
+        let window_collisions = (end.counts.collisions - w_tallies.counts.collisions) as f64;
 
-    let e_final = sim.kinetic_energy();
-    let dissipated = end.dissipated - on.dissipated;
-    let injected = end.injected - on.injected;
-    let scale = e_initial.max(e_final).max(dissipated).max(injected);
-    let residual = ((e_final - e_initial) - (injected - dissipated)).abs() / scale;
-    let p = sim.momentum();
-    let thermal = n * params.m * (2.0 * sim.temperature()).sqrt() * params.v_r;
+        let e_final = sim.kinetic_energy();
+        let dissipated = end.dissipated - on.dissipated;
+        let injected = end.injected - on.injected;
+        let scale = e_initial.max(e_final).max(dissipated).max(injected);
+        let residual = ((e_final - e_initial) - (injected - dissipated)).abs() / scale;
+        let p = sim.momentum();
+        let thermal = n * params.m * (2.0 * sim.temperature()).sqrt() * params.v_r;
 
-    let wall_s = started.elapsed().as_secs_f64();
-    let report = Report {
-        derived: Derived {
-            side: params.side(),
-            side_diameters: params.side() / (2.0 * params.a),
-            number_density: params.number_density(),
-            cells_per_side: sim.cells_per_side(),
-            lattice: match lattice {
-                Lattice::Square => "square",
-                Lattice::Triangular => "triangular",
+        let report = Report {
+            derived: Derived {
+                side: params.side(),
+                side_diameters: params.side() / (2.0 * params.a),
+                number_density: params.number_density(),
+                cells_per_side: sim.cells_per_side(),
+                lattice: match lattice {
+                    Lattice::Square => "square",
+                    Lattice::Triangular => "triangular",
+                },
+                g: theory::contact_value(params.nu),
+                g_r: mf.g_r,
+                dissipation_a: mf.a,
+                t_dr: params.h_dr / params.f_dr,
+                kick_std: params.kick_std(),
+                relaxation_rate: mf.relaxation_rate(),
+                z_enskog: theory::compressibility_factor(params.nu),
             },
-            g: theory::contact_value(params.nu),
-            g_r: mf.g_r,
-            dissipation_a: mf.a,
-            t_dr: params.h_dr / params.f_dr,
-            kick_std: params.kick_std(),
-            relaxation_rate: mf.relaxation_rate(),
-            z_enskog: theory::compressibility_factor(params.nu),
-        },
-        t_end,
-        collisions: end.counts.collisions - on.counts.collisions,
-        equilibration_collisions,
-        wall_s,
-        collisions_per_s: end.counts.collisions as f64 / wall_s,
-        t_eq,
-        t_eq_err: blocking.filter(|_| stationary).map(|b| b.std_error),
-        t_mean,
-        t_mf,
-        t_ratio: t_eq.zip(t_mf).map(|(a, b)| a / b),
-        omega_measured: has_window.then(|| 2.0 * window_collisions / (n * w_time)),
-        omega_enskog: t_mean.map(|t| mf.collision_frequency(t)),
-        z: (has_window && energy_time > 0.0)
-            .then(|| 1.0 + (end.virial - w_tallies.virial) / (2.0 * energy_time)),
-        tc_activations: end.counts.tc_activations - on.counts.tc_activations,
-        max_overlap: end.max_overlap / (2.0 * params.a),
-        window: Window {
-            start: w_start,
-            end: t_end,
-            samples: steady.len(),
-            blocking,
-        },
-        events: EventCounts {
+            t_end,
             collisions: end.counts.collisions - on.counts.collisions,
-            cell_crossings: end.counts.cell_crossings - on.counts.cell_crossings,
-            kicks: end.counts.kicks - on.counts.kicks,
-            stale: end.counts.stale - on.counts.stale,
+            equilibration_collisions,
+            wall_s,
+            collisions_per_s: end.counts.collisions as f64 / wall_s,
+            t_eq,
+            t_eq_err: blocking.filter(|_| stationary).map(|b| b.std_error),
+            t_mean,
+            t_mf,
+            t_ratio: t_eq.zip(t_mf).map(|(a, b)| a / b),
+            omega_measured: has_window.then(|| 2.0 * window_collisions / (n * w_time)),
+            omega_enskog: t_mean.map(|t| mf.collision_frequency(t)),
+            z: (has_window && energy_time > 0.0)
+                .then(|| 1.0 + (end.virial - w_tallies.virial) / (2.0 * energy_time)),
             tc_activations: end.counts.tc_activations - on.counts.tc_activations,
-        },
-        energy: EnergyBalance {
-            initial: e_initial,
-            final_: e_final,
-            dissipated,
-            injected,
-            relative_residual: residual,
-        },
-        momentum_relative: if thermal > 0.0 {
-            p[0].hypot(p[1]) / thermal
-        } else {
-            0.0
-        },
-        vx: moments.summary(),
-        params: params.clone(),
-    };
-    let final_state = FinalState {
-        side: params.side(),
-        radius: params.a,
-        time: sim.time(),
-        positions: sim.positions(),
-        velocities: sim.velocities(),
-    };
-    Ok(RunOutput {
-        report,
-        trace,
-        histogram,
-        final_state,
-    })
+            max_overlap: end.max_overlap / (2.0 * params.a),
+            window: Window {
+                start: w_start,
+                end: t_end,
+                samples: steady.len(),
+                blocking,
+            },
+            events: EventCounts {
+                collisions: end.counts.collisions - on.counts.collisions,
+                cell_crossings: end.counts.cell_crossings - on.counts.cell_crossings,
+                kicks: end.counts.kicks - on.counts.kicks,
+                stale: end.counts.stale - on.counts.stale,
+                tc_activations: end.counts.tc_activations - on.counts.tc_activations,
+            },
+            energy: EnergyBalance {
+                initial: e_initial,
+                final_: e_final,
+                dissipated,
+                injected,
+                relative_residual: residual,
+            },
+            momentum_relative: if thermal > 0.0 {
+                p[0].hypot(p[1]) / thermal
+            } else {
+                0.0
+            },
+            vx: moments.summary(),
+            params: params.clone(),
+        };
+        let final_state = FinalState {
+            side: params.side(),
+            radius: params.a,
+            time: sim.time(),
+            positions: sim.positions(),
+            velocities: sim.velocities(),
+        };
+        RunOutput {
+            report,
+            trace,
+            histogram,
+            final_state,
+        }
+    }
+}
+
+/// Runs `params` through the protocol and measures.
+pub fn run(params: &Params, progress: &mut dyn FnMut(Progress)) -> Result<RunOutput, RunError> {
+    let started = Instant::now();
+    let mut state = RunState::start(params, progress)?;
+    while !state.is_done() {
+        state.step()?;
+        progress(Progress::Running(state.time()));
+    }
+    Ok(state.finish(started.elapsed().as_secs_f64()))
 }

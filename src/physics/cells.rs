@@ -7,7 +7,7 @@
 //! inconsistent with the event queue.
 
 /// Cells of the periodic box and the disks in each.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct CellGrid {
     /// Cells per side, at least 3.
     per_side: usize,

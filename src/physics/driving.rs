@@ -26,7 +26,7 @@ use rand_distr::{Distribution, StandardNormal};
 use super::params::Params;
 
 /// The driving of one run.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Driving {
     /// Exponent δ.
     pub delta: f64,

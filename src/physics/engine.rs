@@ -47,7 +47,7 @@ const COLLAPSE_WINDOW: u64 = 100_000;
 const COLLAPSE_RATE_FACTOR: f64 = 1e6;
 
 /// One disk, as the engine stores it (48 bytes).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 #[repr(C)]
 pub struct Disk {
     /// Position at time `t`, m.
@@ -64,7 +64,7 @@ pub struct Disk {
 }
 
 /// A disk's predicted next events.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Copy, Debug, serde::Serialize, serde::Deserialize)]
 struct Prediction {
     /// Absolute time of the earliest predicted collision, s (∞: none).
     collision: f64,
@@ -97,7 +97,7 @@ impl Prediction {
 }
 
 /// Counts of everything the engine did.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub struct EventCounts {
     /// Collisions (each pair collision once).
     pub collisions: u64,
@@ -112,7 +112,7 @@ pub struct EventCounts {
 }
 
 /// Running sums for the observables, since the engine was built.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Tallies {
     /// Event counts.
     pub counts: EventCounts,
@@ -177,7 +177,7 @@ pub enum EngineError {
 }
 
 /// Geometry and units of a simulation.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Geometry {
     /// Box side L, m.
     pub side: f64,
@@ -191,7 +191,9 @@ pub struct Geometry {
 
 /// The event-driven simulation of N smooth inelastic hard disks in a
 /// periodic square box.
-#[derive(Clone, Debug)]
+/// The complete state serialises (checkpoints): restoring it continues
+/// the run bit for bit.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct Simulation {
     geometry: Geometry,
     sigma2: f64,

@@ -26,7 +26,7 @@ pub enum InitError {
 }
 
 /// Which lattice the disks start on.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Lattice {
     /// `k × k` square lattice (up to ν = π/4).
     Square,

@@ -17,7 +17,7 @@
 const ARITY: usize = 4;
 
 /// Min-heap of `(time, disk)` with O(log N) `update` of any disk's key.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
 pub struct EventQueue {
     /// Heap-ordered `(time, disk)` pairs.
     heap: Vec<(f64, u32)>,

@@ -1,0 +1,161 @@
+//! Checkpoints: the complete state of a run (engine: positions, velocities,
+//! per-disk times and event counters, predictions and queue, TC stamps, the
+//! random generator, the kick schedule, tallies; experiment: parameters,
+//! trace, averaging window, histogram, moments), so that a resumed run
+//! continues bit for bit.
+//!
+//! File layout (all integers little-endian):
+//!
+//! | bytes | content |
+//! | --- | --- |
+//! | 8 | magic `GGCHKPT\n` |
+//! | 4 | format version ([`FORMAT_VERSION`]) |
+//! | 8 | payload length in bytes |
+//! | 4 | CRC-32 of the payload |
+//! | … | payload: the [`RunState`] in postcard encoding |
+//!
+//! Written atomically (temporary file, then rename), so an interrupted
+//! write leaves the previous checkpoint in place.
+
+use std::path::{Path, PathBuf};
+
+use thiserror::Error;
+
+use super::files::{self, FileError};
+use super::run::RunState;
+
+/// Magic bytes at the start of every checkpoint.
+pub const MAGIC: &[u8; 8] = b"GGCHKPT\n";
+/// Version of the layout and payload; files of other versions are refused.
+pub const FORMAT_VERSION: u32 = 1;
+const HEADER: usize = 8 + 4 + 8 + 4;
+
+/// What is wrong with a checkpoint file.
+#[derive(Debug, Error)]
+pub enum CheckpointError {
+    /// Reading or writing failed.
+    #[error(transparent)]
+    File(#[from] FileError),
+    /// Not a granular-gas checkpoint at all.
+    #[error("{path}: not a granular-gas checkpoint (no GGCHKPT header)")]
+    NotACheckpoint {
+        /// The file.
+        path: PathBuf,
+    },
+    /// Written by another format version.
+    #[error(
+        "{path}: checkpoint format version {found}, this program reads version {expected} only"
+    )]
+    Version {
+        /// The file.
+        path: PathBuf,
+        /// Version in the file.
+        found: u32,
+        /// Version this program writes.
+        expected: u32,
+    },
+    /// Shorter than its header says.
+    #[error("{path}: truncated checkpoint ({found} of {expected} bytes)")]
+    Truncated {
+        /// The file.
+        path: PathBuf,
+        /// Bytes present.
+        found: usize,
+        /// Bytes the header announces.
+        expected: usize,
+    },
+    /// The checksum does not match: the file was damaged.
+    #[error("{path}: corrupted checkpoint (checksum {found:08x}, expected {expected:08x})")]
+    Corrupt {
+        /// The file.
+        path: PathBuf,
+        /// CRC-32 of the payload as read.
+        found: u32,
+        /// CRC-32 stored in the header.
+        expected: u32,
+    },
+    /// The payload does not decode (a bug, or a file forged with a right checksum).
+    #[error("{path}: checkpoint payload does not decode: {reason}")]
+    Decode {
+        /// The file.
+        path: PathBuf,
+        /// Decoder's message.
+        reason: String,
+    },
+}
+
+/// The bytes of a checkpoint of `state`.
+pub fn encode(state: &RunState) -> Vec<u8> {
+    let payload = postcard::to_stdvec(state).expect("a run state always encodes");
+    let mut out = Vec::with_capacity(HEADER + payload.len());
+    out.extend_from_slice(MAGIC);
+    out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+    out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
+    out.extend_from_slice(&crc32fast::hash(&payload).to_le_bytes());
+    out.extend_from_slice(&payload);
+    out
+}
+
+/// Decodes checkpoint `bytes` read from `path` (for messages).
+pub fn decode(bytes: &[u8], path: &Path) -> Result<RunState, CheckpointError> {
+    let path_buf = || path.to_path_buf();
+    if bytes.len() < 8 || &bytes[..8] != MAGIC {
+        return Err(CheckpointError::NotACheckpoint { path: path_buf() });
+    }
+    if bytes.len() < HEADER {
+        return Err(CheckpointError::Truncated {
+            path: path_buf(),
+            found: bytes.len(),
+            expected: HEADER,
+        });
+    }
+    let version = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes"));
+    if version != FORMAT_VERSION {
+        return Err(CheckpointError::Version {
+            path: path_buf(),
+            found: version,
+            expected: FORMAT_VERSION,
+        });
+    }
+    let length = u64::from_le_bytes(bytes[12..20].try_into().expect("8 bytes")) as usize;
+    let stored = u32::from_le_bytes(bytes[20..24].try_into().expect("4 bytes"));
+    let payload = &bytes[HEADER..];
+    if payload.len() < length {
+        return Err(CheckpointError::Truncated {
+            path: path_buf(),
+            found: bytes.len(),
+            expected: HEADER + length,
+        });
+    }
+    let payload = &payload[..length];
+    let found = crc32fast::hash(payload);
+    if found != stored {
+        return Err(CheckpointError::Corrupt {
+            path: path_buf(),
+            found,
+            expected: stored,
+        });
+    }
+    postcard::from_bytes(payload).map_err(|e| CheckpointError::Decode {
+        path: path_buf(),
+        reason: e.to_string(),
+    })
+}
+
+/// Writes a checkpoint of `state` to `path` atomically.
+pub fn save(path: &Path, state: &RunState) -> Result<(), CheckpointError> {
+    let bytes = encode(state);
+    files::write_atomically(path, |w| w.write_all(&bytes))?;
+    Ok(())
+}
+
+/// Reads the checkpoint at `path`.
+pub fn load(path: &Path) -> Result<RunState, CheckpointError> {
+    let bytes = std::fs::read(path).map_err(|source| {
+        CheckpointError::File(FileError::Io {
+            path: path.to_path_buf(),
+            source,
+        })
+    })?;
+    decode(&bytes, path)
+}

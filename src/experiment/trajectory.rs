@@ -1,0 +1,286 @@
+//! Trajectories in extended XYZ, the format OVITO, ASE and ParaView read:
+//! one frame per output time, each a count line, a comment line with the
+//! periodic box (`Lattice=`, with the dummy third vector a 2D system needs),
+//! `pbc=`, `Time=` and the global values, and one line per disk with the
+//! property names OVITO and ASE recognise: `species` (a dummy element
+//! `X`, which ASE needs to build atoms), `id`, `pos`, `velo`, `radius`.
+//! Lengths in m, velocities in m/s, time in s.
+//!
+//! Each frame is formatted in memory and handed to the file in one write,
+//! then flushed: a run that is killed leaves whole frames (at worst the
+//! frame being written is missing, and [`read_frames`] / readers stop at the
+//! last complete one).
+
+use std::fmt::Write as _;
+use std::fs::{File, OpenOptions};
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use super::files::FileError;
+use super::run::FinalState;
+
+/// An extended-XYZ file being written.
+pub struct TrajectoryWriter {
+    file: File,
+    path: PathBuf,
+    frames: usize,
+}
+
+/// Global values written with a frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrameInfo {
+    /// Time after switch-on, s.
+    pub time: f64,
+    /// Temperature (paper's units).
+    pub temperature: f64,
+    /// Collisions since switch-on.
+    pub collisions: u64,
+}
+
+impl TrajectoryWriter {
+    /// Creates (or truncates) `path`.
+    pub fn create(path: &Path) -> Result<Self, FileError> {
+        let file = File::create(path).map_err(|source| FileError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Ok(TrajectoryWriter {
+            file,
+            path: path.to_path_buf(),
+            frames: 0,
+        })
+    }
+
+    /// Opens `path` to go on after a resume at time `t`: frames after `t`
+    /// (written by the run that was interrupted after its checkpoint) and a
+    /// torn last frame are cut off, then new frames are appended.
+    pub fn resume(path: &Path, t: f64) -> Result<Self, FileError> {
+        let io = |source| FileError::Io {
+            path: path.to_path_buf(),
+            source,
+        };
+        let text = std::fs::read_to_string(path).map_err(io)?;
+        let mut keep = 0usize;
+        let mut frames = 0usize;
+        for frame in scan(&text) {
+            if frame.time > t * (1.0 + 1e-12) {
+                break;
+            }
+            keep = frame.end;
+            frames += 1;
+        }
+        let file = OpenOptions::new().write(true).open(path).map_err(io)?;
+        file.set_len(keep as u64).map_err(io)?;
+        let mut w = TrajectoryWriter {
+            file,
+            path: path.to_path_buf(),
+            frames,
+        };
+        use std::io::Seek;
+        w.file.seek(std::io::SeekFrom::End(0)).map_err(io)?;
+        Ok(w)
+    }
+
+    /// Frames in the file.
+    pub fn frames(&self) -> usize {
+        self.frames
+    }
+
+    /// Appends one frame of `state`.
+    pub fn write_frame(&mut self, state: &FinalState, info: FrameInfo) -> Result<(), FileError> {
+        let n = state.positions.len();
+        let l = state.side;
+        let mut s = String::with_capacity(64 * n + 256);
+        let _ = writeln!(s, "{n}");
+        let _ = writeln!(
+            s,
+            "Lattice=\"{l:e} 0 0 0 {l:e} 0 0 0 {z:e}\" Properties=species:S:1:id:I:1:pos:R:3:velo:R:3:radius:R:1 \
+             Time={t:e} pbc=\"T T F\" temperature={temp:e} collisions={c}",
+            z = 2.0 * state.radius,
+            t = info.time,
+            temp = info.temperature,
+            c = info.collisions
+        );
+        for (i, (p, v)) in state.positions.iter().zip(&state.velocities).enumerate() {
+            let _ = writeln!(
+                s,
+                "X {i} {:e} {:e} 0 {:e} {:e} 0 {:e}",
+                p[0], p[1], v[0], v[1], state.radius
+            );
+        }
+        self.file
+            .write_all(s.as_bytes())
+            .and_then(|_| self.file.flush())
+            .map_err(|source| FileError::Io {
+                path: self.path.clone(),
+                source,
+            })?;
+        self.frames += 1;
+        Ok(())
+    }
+}
+
+/// A frame located in the text of a trajectory.
+struct Located {
+    /// Byte offset after the frame.
+    end: usize,
+    time: f64,
+}
+
+/// The complete frames of `text` (a torn last frame is left out).
+fn scan(text: &str) -> Vec<Located> {
+    let mut out = Vec::new();
+    let mut offset = 0usize;
+    let mut lines = text.split_inclusive('\n');
+    while let Some(count_line) = lines.next() {
+        let Ok(n) = count_line.trim().parse::<usize>() else {
+            break;
+        };
+        let Some(comment) = lines.next() else { break };
+        let mut end = offset + count_line.len() + comment.len();
+        let mut complete = comment.ends_with('\n');
+        for _ in 0..n {
+            match lines.next() {
+                Some(l) if l.ends_with('\n') => end += l.len(),
+                _ => {
+                    complete = false;
+                    break;
+                }
+            }
+        }
+        if !complete {
+            break;
+        }
+        let time = global(comment, "Time").unwrap_or(f64::NAN);
+        out.push(Located { end, time });
+        offset = end;
+    }
+    out
+}
+
+/// The value of `key=` in an extended-XYZ comment line.
+fn global(comment: &str, key: &str) -> Option<f64> {
+    comment
+        .split_whitespace()
+        .find_map(|kv| kv.strip_prefix(key)?.strip_prefix('=')?.parse().ok())
+}
+
+/// Reads frame `k` (from 0; `None`: the last complete one) of an extended
+/// XYZ file written by [`TrajectoryWriter`] into a state.
+pub fn read_frame(path: &Path, k: Option<usize>) -> Result<FinalState, FileError> {
+    let text = std::fs::read_to_string(path).map_err(|source| FileError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let bad = |line: usize, reason: String| FileError::Format {
+        path: path.to_path_buf(),
+        line,
+        reason,
+    };
+    let frames = scan(&text);
+    if frames.is_empty() {
+        return Err(bad(1, "no complete extended-XYZ frame".into()));
+    }
+    let index = k.unwrap_or(frames.len() - 1);
+    if index >= frames.len() {
+        return Err(bad(
+            1,
+            format!(
+                "frame {index} asked for, the file has frames 0 to {}",
+                frames.len() - 1
+            ),
+        ));
+    }
+    let start = if index == 0 { 0 } else { frames[index - 1].end };
+    let body = &text[start..frames[index].end];
+    let first_line = text[..start].lines().count() + 1;
+    let mut lines = body.lines();
+    let n: usize = lines
+        .next()
+        .unwrap_or("")
+        .trim()
+        .parse()
+        .map_err(|_| bad(first_line, "bad count".into()))?;
+    let comment = lines.next().unwrap_or("");
+    let lattice = comment
+        .split("Lattice=\"")
+        .nth(1)
+        .and_then(|r| r.split('"').next())
+        .ok_or_else(|| bad(first_line + 1, "no Lattice=\"...\"".into()))?;
+    let cell: Vec<f64> = lattice
+        .split_whitespace()
+        .map(|v| v.parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|e| bad(first_line + 1, format!("Lattice: {e}")))?;
+    if cell.len() != 9 || cell[0] <= 0.0 || (cell[0] - cell[4]).abs() > 1e-12 * cell[0] {
+        return Err(bad(first_line + 1, "Lattice must be a square box".into()));
+    }
+    let time = global(comment, "Time").unwrap_or(0.0);
+    let mut positions = Vec::with_capacity(n);
+    let mut velocities = Vec::with_capacity(n);
+    let mut radius = None;
+    for (j, line) in lines.enumerate() {
+        let f: Vec<&str> = line.split_whitespace().collect();
+        let no = first_line + 2 + j;
+        // species id x y z vx vy vz radius
+        if f.len() != 9 {
+            return Err(bad(no, format!("expected 9 columns, found {}", f.len())));
+        }
+        let num = |s: &str| s.parse::<f64>().map_err(|e| bad(no, format!("{s:?}: {e}")));
+        positions.push([num(f[2])?, num(f[3])?]);
+        velocities.push([num(f[5])?, num(f[6])?]);
+        radius.get_or_insert(num(f[8])?);
+    }
+    Ok(FinalState {
+        side: cell[0],
+        radius: radius.unwrap_or(1e-3),
+        time,
+        positions,
+        velocities,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn state(t: f64) -> FinalState {
+        FinalState {
+            side: 0.1,
+            radius: 1e-3,
+            time: t,
+            positions: vec![[0.01, 0.02], [0.05, 0.06]],
+            velocities: vec![[0.1, -0.2], [0.3, 0.4]],
+        }
+    }
+
+    #[test]
+    fn frames_round_trip_and_a_torn_frame_is_ignored_and_cut_on_resume() {
+        let dir = std::env::temp_dir().join(format!("gg-xyz-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("t.xyz");
+        let mut w = TrajectoryWriter::create(&path).unwrap();
+        for k in 0..3 {
+            let info = FrameInfo {
+                time: k as f64,
+                temperature: 0.5,
+                collisions: 10 * k,
+            };
+            w.write_frame(&state(k as f64), info).unwrap();
+        }
+        drop(w);
+        let last = read_frame(&path, None).unwrap();
+        assert_eq!(last, state(2.0));
+        assert_eq!(read_frame(&path, Some(0)).unwrap().time, 0.0);
+        // tear the file in the middle of the last frame
+        let text = std::fs::read_to_string(&path).unwrap();
+        std::fs::write(&path, &text[..text.len() - 20]).unwrap();
+        assert_eq!(read_frame(&path, None).unwrap().time, 1.0);
+        // resume at t = 0.5: frames 1 and the torn 2 go, frame 0 stays
+        let w = TrajectoryWriter::resume(&path, 0.5).unwrap();
+        assert_eq!(w.frames(), 1);
+        drop(w);
+        assert!(read_frame(&path, Some(1)).is_err());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
