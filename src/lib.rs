@@ -16,6 +16,7 @@ pub mod analysis;
 pub mod app;
 pub mod cli;
 pub mod experiment;
+pub mod figures;
 pub mod physics;
 pub mod picture;
 pub mod render;

@@ -7,6 +7,7 @@
 
 pub mod args;
 mod bench;
+mod figures;
 mod gui;
 mod progress;
 mod run;
@@ -53,6 +54,8 @@ enum Command {
     /// Render a PNG snapshot of the gas (simulated now, or from a saved state)
     #[command(allow_negative_numbers = true)]
     Snapshot(Box<snapshot::SnapshotArgs>),
+    /// Reproduce the paper's measurements: ensembles, fits, charts (resumable, shardable)
+    Figures(figures::FiguresArgs),
     /// List the presets named after the paper's figures
     Presets,
 }
@@ -90,6 +93,7 @@ pub fn main() -> ExitCode {
             Command::Run(a) => run::run(&a),
             Command::Bench(a) => bench::bench(&a),
             Command::Snapshot(a) => snapshot::snapshot(&a),
+            Command::Figures(a) => figures::figures(&a),
             Command::Presets => {
                 print!("{}", args::preset_table());
                 Ok(())

@@ -1,0 +1,146 @@
+//! `granular-gas figures`: the paper's measurements as ensembles, fits and
+//! charts, resumable and splittable into shards.
+
+use std::collections::HashMap;
+use std::path::PathBuf;
+use std::time::Instant;
+
+use clap::Args;
+
+use super::Failure;
+use crate::figures::ensemble::{self, EnsembleError, RunRecord};
+use crate::figures::plan::{self, Budget, FIGURES, FigurePlan};
+use crate::figures::report;
+
+/// Flags of `granular-gas figures`.
+#[derive(Args, Debug)]
+pub struct FiguresArgs {
+    /// Folder for the figures (NAME.csv, NAME.json, NAME.png) and the runs (runs/)
+    #[arg(long, value_name = "DIR")]
+    out: PathBuf,
+    /// Make only this figure (fig2, fig3, fig3-inset, alpha-r02, relaxation, nu-scaling)
+    #[arg(long, value_name = "NAME")]
+    only: Option<String>,
+    /// Runs per point (default: 8 at N = 1089 and 2 at N = 11025, all figures in under 30 minutes on 2 cores)
+    #[arg(long, value_name = "K", conflicts_with = "full")]
+    runs: Option<usize>,
+    /// The paper's statistics: 1000 runs per point at N = 1089, 200 at N = 11025
+    #[arg(long)]
+    full: bool,
+    /// Run only shard I of N (runs whose index is I modulo N), for cluster job arrays;
+    /// default from SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT when set
+    #[arg(long, value_name = "I/N")]
+    shard: Option<String>,
+    /// Tiny ensembles (one run of 400 disks per point, a few seconds each) to
+    /// check the pipeline; the numbers mean nothing
+    #[arg(long, conflicts_with_all = ["full", "runs"])]
+    smoke: bool,
+    /// Run nothing: check that every run is present exactly once and make the figures
+    #[arg(long, conflicts_with = "shard")]
+    merge: bool,
+}
+
+fn parse_shard(s: &str) -> Result<(usize, usize), Failure> {
+    let bad = || {
+        Failure::Input(format!(
+            "--shard {s:?}: expected I/N with 0 <= I < N, e.g. 0/4"
+        ))
+    };
+    let (i, n) = s.split_once('/').ok_or_else(bad)?;
+    let (i, n): (usize, usize) = (
+        i.trim().parse().map_err(|_| bad())?,
+        n.trim().parse().map_err(|_| bad())?,
+    );
+    if n == 0 || i >= n {
+        return Err(bad());
+    }
+    Ok((i, n))
+}
+
+/// The shard from the flag, else from Slurm's array variables.
+fn shard(a: &FiguresArgs) -> Result<Option<(usize, usize)>, Failure> {
+    if let Some(s) = &a.shard {
+        return parse_shard(s).map(Some);
+    }
+    match (
+        std::env::var("SLURM_ARRAY_TASK_ID"),
+        std::env::var("SLURM_ARRAY_TASK_COUNT"),
+    ) {
+        (Ok(i), Ok(n)) if !a.merge => parse_shard(&format!("{i}/{n}")).map(Some),
+        _ => Ok(None),
+    }
+}
+
+impl From<EnsembleError> for Failure {
+    fn from(e: EnsembleError) -> Self {
+        match e {
+            EnsembleError::Run { .. } => Failure::Stopped(e.to_string()),
+            other => Failure::Input(other.to_string()),
+        }
+    }
+}
+
+pub fn figures(a: &FiguresArgs) -> Result<(), Failure> {
+    let budget = match (a.full, a.runs) {
+        _ if a.smoke => Budget::SMOKE,
+        (true, _) => Budget::FULL,
+        (false, Some(0)) => {
+            return Err(Failure::Input(
+                "--runs 0: each point needs at least one run".into(),
+            ));
+        }
+        (false, Some(k)) => Budget::uniform(k),
+        (false, None) => Budget::DEFAULT,
+    };
+    let names: Vec<&str> = match &a.only {
+        Some(n) => {
+            if !FIGURES.contains(&n.as_str()) {
+                return Err(Failure::Input(format!(
+                    "unknown figure {n:?}; the figures are: {}",
+                    FIGURES.join(", ")
+                )));
+            }
+            vec![n.as_str()]
+        }
+        None => FIGURES.to_vec(),
+    };
+    let plans: Vec<FigurePlan> = names
+        .iter()
+        .map(|n| plan::figure(n, budget).expect("known figure"))
+        .collect();
+    let units = plan::units(&plans);
+    std::fs::create_dir_all(&a.out).map_err(|e| {
+        Failure::Input(format!("cannot create the folder {}: {e}", a.out.display()))
+    })?;
+    crate::experiment::files::check_writable(&a.out.join("probe"))?;
+    let started = Instant::now();
+    let shard = shard(a)?;
+    if !a.merge {
+        let (i, n) = shard.unwrap_or((0, 1));
+        let mine = units.iter().enumerate().filter(|(k, _)| k % n == i).count();
+        eprintln!(
+            "{} runs in {} figure(s); this command runs shard {i}/{n}: {mine} of them, skipping those already in {}",
+            units.len(),
+            plans.len(),
+            a.out.join("runs").display()
+        );
+        let ran = ensemble::run_missing(&a.out, &units, (i, n))?;
+        eprintln!("ran {ran} runs in {:.1} s", started.elapsed().as_secs_f64());
+        if shard.is_some() {
+            eprintln!(
+                "shard done; when all shards are, make the figures with `granular-gas figures --merge` and the same flags"
+            );
+            return Ok(());
+        }
+    }
+    let records = ensemble::load_all(&a.out, &units)?;
+    let mut by_key: HashMap<String, Vec<RunRecord>> = HashMap::new();
+    for r in records {
+        by_key.entry(r.key.clone()).or_default().push(r);
+    }
+    for p in &plans {
+        report::write_figure(&a.out, p, &by_key).map_err(Failure::Input)?;
+        eprintln!("wrote {}", a.out.join(format!("{}.png", p.name)).display());
+    }
+    Ok(())
+}

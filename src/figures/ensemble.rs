@@ -1,0 +1,217 @@
+//! Running an ensemble: every unit is an independent run, written to its
+//! own file atomically when done (`DIR/runs/KEY/run-NNNN.json`). A rerun
+//! skips the files that exist, so an interrupted command loses nothing; a
+//! shard `I/N` runs the units whose index is `I` modulo `N`; the merge step
+//! checks that every unit is present exactly once.
+
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::plan::Unit;
+use crate::experiment::files::{self, FileError};
+use crate::experiment::run::{RunError, run};
+
+/// What one run contributes to the figures.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunRecord {
+    /// The point's key.
+    pub key: String,
+    /// Replica number.
+    pub replica: usize,
+    /// Seed used.
+    pub seed: u64,
+    /// Steady-state temperature (stationary runs).
+    pub t_eq: Option<f64>,
+    /// Its block-averaging error.
+    pub t_eq_err: Option<f64>,
+    /// Mean-field temperature, Eq. (4).
+    pub t_mf: Option<f64>,
+    /// Window mean of `v_x²` (m²/s²).
+    pub var_vx: Option<f64>,
+    /// Kurtosis of v_x over the window.
+    pub kurtosis: Option<f64>,
+    /// Histogram of `v_x` over the window: range (m/s) and counts.
+    pub hist_lo: f64,
+    /// Upper end of the histogram range (m/s).
+    pub hist_hi: f64,
+    /// Counts per bin.
+    pub hist: Vec<u64>,
+    /// `(t, T)` trace, thinned to at most 250 points.
+    pub trace: Vec<[f64; 2]>,
+    /// Fraction of collisions the TC model made elastic.
+    pub tc_fraction: f64,
+    /// Wall-clock seconds.
+    pub wall_s: f64,
+    /// Collisions after switch-on.
+    pub collisions: u64,
+}
+
+/// Where unit `u`'s record lives under `dir`.
+pub fn record_path(dir: &Path, u: &Unit) -> PathBuf {
+    dir.join("runs")
+        .join(&u.key)
+        .join(format!("run-{:04}.json", u.replica))
+}
+
+/// Runs `u` and returns its record.
+pub fn run_unit(u: &Unit) -> Result<RunRecord, RunError> {
+    let out = run(&u.params, &mut |_| {})?;
+    let r = &out.report;
+    let (hist_lo, hist_hi, hist) = match &out.histogram {
+        Some(h) => {
+            let (lo, _) = h.edges(0);
+            let (_, hi) = h.edges(h.counts().len() - 1);
+            (lo, hi, h.counts().to_vec())
+        }
+        None => (0.0, 0.0, Vec::new()),
+    };
+    let stride = out.trace.len().div_ceil(250).max(1);
+    Ok(RunRecord {
+        key: u.key.clone(),
+        replica: u.replica,
+        seed: u.params.seed,
+        t_eq: r.t_eq,
+        t_eq_err: r.t_eq_err,
+        t_mf: r.t_mf,
+        var_vx: r.vx.map(|m| m.variance + m.mean * m.mean),
+        kurtosis: r.vx.map(|m| m.kurtosis),
+        hist_lo,
+        hist_hi,
+        hist,
+        trace: out
+            .trace
+            .iter()
+            .step_by(stride)
+            .map(|row| [row.t, row.temperature])
+            .collect(),
+        tc_fraction: if r.collisions > 0 {
+            r.tc_activations as f64 / r.collisions as f64
+        } else {
+            0.0
+        },
+        wall_s: r.wall_s,
+        collisions: r.collisions,
+    })
+}
+
+/// Why an ensemble did not complete.
+#[derive(Debug, thiserror::Error)]
+pub enum EnsembleError {
+    /// A file could not be written or read.
+    #[error(transparent)]
+    File(#[from] FileError),
+    /// A run stopped (its unit named).
+    #[error("run {key} #{replica} stopped: {error}")]
+    Run {
+        /// Point key.
+        key: String,
+        /// Replica.
+        replica: usize,
+        /// What stopped it.
+        error: Box<RunError>,
+    },
+    /// Records are missing (at merge).
+    #[error(
+        "{missing} of {total} runs are missing, for example {example}; run the missing shards (or the command without --shard) again"
+    )]
+    Missing {
+        /// How many.
+        missing: usize,
+        /// Of how many.
+        total: usize,
+        /// One of them.
+        example: String,
+    },
+    /// A record does not belong where it is.
+    #[error("{0}: the record does not match its place (another ensemble's file?)")]
+    Mismatch(PathBuf),
+}
+
+/// Runs the units of shard `shard = (I, N)` that have no record yet, on all
+/// cores, with a progress bar. Returns how many ran.
+pub fn run_missing(
+    dir: &Path,
+    units: &[Unit],
+    shard: (usize, usize),
+) -> Result<usize, EnsembleError> {
+    let todo: Vec<&Unit> = units
+        .iter()
+        .enumerate()
+        .filter(|(k, _)| k % shard.1 == shard.0)
+        .map(|(_, u)| u)
+        .filter(|u| !record_path(dir, u).exists())
+        .collect();
+    let bar = ProgressBar::new(todo.len() as u64);
+    if !std::io::IsTerminal::is_terminal(&std::io::stderr()) {
+        bar.set_draw_target(ProgressDrawTarget::hidden());
+    }
+    bar.set_style(
+        ProgressStyle::with_template(
+            "runs {pos}/{len} [{bar:30}] elapsed {elapsed}, about {eta} left",
+        )
+        .expect("valid template")
+        .progress_chars("=> "),
+    );
+    let done = AtomicUsize::new(0);
+    let result: Result<(), EnsembleError> = todo.par_iter().try_for_each(|u| {
+        let record = run_unit(u).map_err(|error| EnsembleError::Run {
+            key: u.key.clone(),
+            replica: u.replica,
+            error: Box::new(error),
+        })?;
+        let path = record_path(dir, u);
+        if let Some(parent) = path.parent() {
+            std::fs::create_dir_all(parent).map_err(|source| FileError::Io {
+                path: parent.to_path_buf(),
+                source,
+            })?;
+        }
+        let json = serde_json::to_vec(&record).expect("records serialise");
+        files::write_atomically(&path, |w| w.write_all(&json))?;
+        done.fetch_add(1, Ordering::Relaxed);
+        bar.inc(1);
+        Ok(())
+    });
+    bar.finish_and_clear();
+    result?;
+    Ok(done.load(Ordering::Relaxed))
+}
+
+/// Reads every unit's record, checking that each is present once and is the
+/// run it claims to be.
+pub fn load_all(dir: &Path, units: &[Unit]) -> Result<Vec<RunRecord>, EnsembleError> {
+    let missing: Vec<&Unit> = units
+        .iter()
+        .filter(|u| !record_path(dir, u).exists())
+        .collect();
+    if let Some(u) = missing.first() {
+        return Err(EnsembleError::Missing {
+            missing: missing.len(),
+            total: units.len(),
+            example: record_path(dir, u).display().to_string(),
+        });
+    }
+    units
+        .iter()
+        .map(|u| {
+            let path = record_path(dir, u);
+            let bytes = std::fs::read(&path).map_err(|source| FileError::Io {
+                path: path.clone(),
+                source,
+            })?;
+            let r: RunRecord = serde_json::from_slice(&bytes).map_err(|e| FileError::Format {
+                path: path.clone(),
+                line: e.line(),
+                reason: e.to_string(),
+            })?;
+            if r.key != u.key || r.replica != u.replica || r.seed != u.params.seed {
+                return Err(EnsembleError::Mismatch(path));
+            }
+            Ok(r)
+        })
+        .collect()
+}

@@ -1,0 +1,291 @@
+//! What each figure needs: its points (parameter sets) and how many
+//! independent runs each gets, for the default budget and for `--full`.
+//! A run is addressed by its point's key and its replica number, so the
+//! same runs serve several figures (the Fig. 3 inset reuses Fig. 3's runs)
+//! and any ensemble can be split into shards.
+
+use crate::physics::{Params, Preset};
+
+/// The figures, in the order they are made.
+pub const FIGURES: [&str; 6] = [
+    "fig2",
+    "fig3",
+    "fig3-inset",
+    "alpha-r02",
+    "relaxation",
+    "nu-scaling",
+];
+
+/// Ensemble sizes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Budget {
+    /// Runs per point at N = 1089.
+    pub small: usize,
+    /// Runs per point at N = 11025.
+    pub large: usize,
+    /// Tiny systems and short runs, to test the pipeline (numbers meaningless).
+    pub smoke: bool,
+}
+
+impl Budget {
+    /// The default: all figures in well under 30 minutes on two cores.
+    pub const DEFAULT: Budget = Budget {
+        small: 8,
+        large: 2,
+        smoke: false,
+    };
+    /// The paper's statistics: ~10³ runs per r at N = 1089, 2 × 10² at N = 11025.
+    pub const FULL: Budget = Budget {
+        small: 1000,
+        large: 200,
+        smoke: false,
+    };
+
+    /// `--runs K`: K runs per point everywhere.
+    pub fn uniform(k: usize) -> Budget {
+        Budget {
+            small: k,
+            large: k,
+            smoke: false,
+        }
+    }
+
+    /// One run per point of 400 disks for a few seconds: exercises every
+    /// step of the pipeline in seconds.
+    pub const SMOKE: Budget = Budget {
+        small: 1,
+        large: 1,
+        smoke: true,
+    };
+}
+
+/// One parameter set of a figure.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Point {
+    /// Where the point goes (the varied values, readable).
+    pub label: String,
+    /// The run's parameters (seed set per replica).
+    pub params: Params,
+    /// Independent runs.
+    pub runs: usize,
+}
+
+impl Point {
+    /// A stable key naming the parameter set (folder of its runs).
+    pub fn key(&self) -> String {
+        let p = &self.params;
+        format!(
+            "n{}-nu{}-r{}-d{}-h{}-f{}-tc{}-t0{}-te{}",
+            p.n,
+            p.nu,
+            p.r,
+            p.delta,
+            p.h_dr,
+            p.f_dr,
+            p.t_c,
+            p.t0.map_or("mf".to_string(), |t| format!("{t:e}")),
+            p.t_end
+        )
+    }
+}
+
+/// A figure and its points.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FigurePlan {
+    /// Name (file stem of its outputs).
+    pub name: &'static str,
+    /// Its points.
+    pub points: Vec<Point>,
+}
+
+/// Simulated time for a steady-state measurement: 5 mean-field relaxation
+/// times of transient and 20 of averaging, within bounds.
+fn steady_run(mut p: Params) -> Params {
+    let lambda = p.mean_field().relaxation_rate().unwrap_or(1.0);
+    p.t_end = (25.0 / lambda).clamp(2.0, 200.0);
+    p.transient = Some(5.0 / lambda);
+    p
+}
+
+fn base(n: usize) -> Params {
+    let mut p = Preset::find("fig3").expect("preset").params();
+    p.n = n;
+    if n == 11025 {
+        p.f_dr = 67.0;
+    }
+    p
+}
+
+fn runs_for(n: usize, b: Budget) -> usize {
+    if n >= 10_000 { b.large } else { b.small }
+}
+
+/// The plan of figure `name`.
+pub fn figure(name: &str, b: Budget) -> Option<FigurePlan> {
+    let point = |label: String, p: Params| Point {
+        runs: runs_for(p.n, b),
+        label,
+        params: p,
+    };
+    let points = match name {
+        "fig2" => {
+            let mut v = Vec::new();
+            for delta in [-0.5, -0.25, 0.0, 0.5, 1.0] {
+                for r in [0.3, 0.5, 0.7, 0.8, 0.9, 0.95, 0.99] {
+                    let p = steady_run(Params {
+                        delta,
+                        r,
+                        ..base(1089)
+                    });
+                    v.push(point(format!("delta={delta},r={r}"), p));
+                }
+            }
+            v
+        }
+        "fig3" => {
+            let mut v = Vec::new();
+            for r in [0.3, 0.5, 0.7, 0.8, 0.9, 0.95, 0.99] {
+                v.push(point(
+                    format!("N=1089,r={r}"),
+                    steady_run(Params { r, ..base(1089) }),
+                ));
+            }
+            for r in [0.8, 0.9, 0.95] {
+                let mut p = steady_run(Params { r, ..base(11025) });
+                p.t_end = p.t_end.min(60.0);
+                v.push(point(format!("N=11025,r={r}"), p));
+            }
+            v
+        }
+        "fig3-inset" => vec![point(
+            "N=1089,r=0.9".into(),
+            steady_run(Params {
+                r: 0.9,
+                ..base(1089)
+            }),
+        )],
+        "alpha-r02" => [-0.5, -0.25, 0.5]
+            .into_iter()
+            .map(|delta| {
+                point(
+                    format!("delta={delta}"),
+                    steady_run(Params {
+                        r: 0.2,
+                        delta,
+                        ..base(1089)
+                    }),
+                )
+            })
+            .collect(),
+        "relaxation" => [0.5, 0.7, 0.9, 0.97]
+            .into_iter()
+            .map(|r| {
+                let mut p = Params {
+                    r,
+                    t_end: 12.0,
+                    sample: Some(0.05),
+                    transient: Some(6.0),
+                    ..base(1089)
+                };
+                p.t0 = Some(4.0 * p.mean_field().steady_temperature().expect("steady"));
+                point(format!("r={r}"), p)
+            })
+            .collect(),
+        "nu-scaling" => {
+            let mut v = Vec::new();
+            for delta in [0.0, 1.0] {
+                for nu in [0.05, 0.1, 0.2, 0.34, 0.5, 0.6] {
+                    let p = steady_run(Params {
+                        delta,
+                        nu,
+                        r: 0.9,
+                        ..base(1089)
+                    });
+                    v.push(point(format!("delta={delta},nu={nu}"), p));
+                }
+            }
+            v
+        }
+        _ => return None,
+    };
+    let name = FIGURES.iter().find(|&&f| f == name).copied()?;
+    let mut points = points;
+    if b.smoke {
+        for p in &mut points {
+            let q = &mut p.params;
+            q.n = 400;
+            q.t_end = q.t_end.min(if name == "relaxation" { 8.0 } else { 3.0 });
+            q.transient = q.transient.map(|t| t.min(0.5 * q.t_end));
+        }
+    }
+    Some(FigurePlan { name, points })
+}
+
+/// One independent run: a point's parameters with the replica's seed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Unit {
+    /// The point's key.
+    pub key: String,
+    /// Replica number, from 0.
+    pub replica: usize,
+    /// Parameters with the seed of this replica.
+    pub params: Params,
+}
+
+/// Deterministic seed of replica `k` of point `key` (FNV-1a of both).
+pub fn seed(key: &str, replica: usize) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in key.bytes().chain(replica.to_le_bytes()) {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+/// Every run the figures need, each once, in a fixed order (the index
+/// addresses a run for `--shard`).
+pub fn units(figures: &[FigurePlan]) -> Vec<Unit> {
+    let mut out: Vec<Unit> = Vec::new();
+    let mut seen = std::collections::HashSet::new();
+    for f in figures {
+        for p in &f.points {
+            let key = p.key();
+            for replica in 0..p.runs {
+                if seen.insert((key.clone(), replica)) {
+                    out.push(Unit {
+                        key: key.clone(),
+                        replica,
+                        params: Params {
+                            seed: seed(&key, replica),
+                            ..p.params.clone()
+                        },
+                    });
+                }
+            }
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_figure_has_a_plan_and_units_are_unique() {
+        let plans: Vec<FigurePlan> = FIGURES
+            .iter()
+            .map(|f| figure(f, Budget::uniform(2)).unwrap())
+            .collect();
+        let u = units(&plans);
+        let keys: std::collections::HashSet<_> = u.iter().map(|u| (&u.key, u.replica)).collect();
+        assert_eq!(keys.len(), u.len());
+        // the inset shares Fig. 3's runs
+        let inset = &plans[2].points[0];
+        assert!(plans[1].points.iter().any(|p| p.key() == inset.key()));
+        for unit in &u {
+            unit.params.validate().unwrap();
+        }
+        assert_ne!(seed("a", 0), seed("a", 1));
+    }
+}

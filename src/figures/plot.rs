@@ -1,0 +1,223 @@
+//! Charts with plotters, in the font shipped in `assets/` (nothing depends
+//! on system fonts), written as PNG atomically.
+
+use std::path::Path;
+use std::sync::Once;
+
+use plotters::prelude::*;
+
+use crate::experiment::files;
+
+const FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
+
+fn register_font() {
+    static ONCE: Once = Once::new();
+    ONCE.call_once(|| {
+        plotters::style::register_font("sans-serif", FontStyle::Normal, FONT)
+            .unwrap_or_else(|_| panic!("the shipped font parses"));
+    });
+}
+
+/// One data set of a chart.
+#[derive(Clone, Debug)]
+pub struct Series {
+    /// Legend entry.
+    pub name: String,
+    /// `(x, y)` points.
+    pub points: Vec<(f64, f64)>,
+    /// Symmetric error bars on y, if any.
+    pub errors: Option<Vec<f64>>,
+    /// Draw as a line (else markers).
+    pub line: bool,
+    /// Dashed line.
+    pub dashed: bool,
+    /// Colour.
+    pub color: RGBColor,
+}
+
+impl Series {
+    /// Markers with error bars.
+    pub fn data(
+        name: impl Into<String>,
+        points: Vec<(f64, f64)>,
+        errors: Vec<f64>,
+        color: RGBColor,
+    ) -> Self {
+        Series {
+            name: name.into(),
+            points,
+            errors: Some(errors),
+            line: false,
+            dashed: false,
+            color,
+        }
+    }
+
+    /// A solid line.
+    pub fn line(name: impl Into<String>, points: Vec<(f64, f64)>, color: RGBColor) -> Self {
+        Series {
+            name: name.into(),
+            points,
+            errors: None,
+            line: true,
+            dashed: false,
+            color,
+        }
+    }
+
+    /// A dashed line.
+    pub fn dashed(name: impl Into<String>, points: Vec<(f64, f64)>, color: RGBColor) -> Self {
+        Series {
+            dashed: true,
+            ..Series::line(name, points, color)
+        }
+    }
+}
+
+/// The colours of successive series (Okabe–Ito, readable with colour blindness).
+pub const COLORS: [RGBColor; 7] = [
+    RGBColor(0, 114, 178),
+    RGBColor(213, 94, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(204, 121, 167),
+    RGBColor(230, 159, 0),
+    RGBColor(86, 180, 233),
+    RGBColor(0, 0, 0),
+];
+
+/// A chart's frame.
+pub struct Chart<'a> {
+    /// Title.
+    pub title: &'a str,
+    /// x axis label.
+    pub x_label: &'a str,
+    /// y axis label.
+    pub y_label: &'a str,
+    /// Plot log10 of y, labelled as powers of ten.
+    pub log_y: bool,
+}
+
+/// Draws `series` into a 900 × 620 PNG at `path`.
+pub fn draw(path: &Path, chart: &Chart<'_>, series: &[Series]) -> Result<(), String> {
+    register_font();
+    let (w, h) = (900u32, 620u32);
+    let tf = |y: f64| if chart.log_y { y.log10() } else { y };
+    let mut xs = Vec::new();
+    let mut ys = Vec::new();
+    for s in series {
+        for (k, &(x, y)) in s.points.iter().enumerate() {
+            let e = s.errors.as_ref().map_or(0.0, |e| e[k]);
+            if !(x.is_finite() && y.is_finite()) || (chart.log_y && y <= 0.0) {
+                continue;
+            }
+            xs.push(x);
+            ys.push(tf(y));
+            if e > 0.0 && (!chart.log_y || y - e > 0.0) {
+                ys.push(tf(y - e));
+                ys.push(tf(y + e));
+            }
+        }
+    }
+    if xs.is_empty() {
+        return Err(format!("{}: nothing to plot", path.display()));
+    }
+    let (x0, x1) = bounds(&xs);
+    let (y0, y1) = bounds(&ys);
+    let mut buffer = vec![255u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let mut c = ChartBuilder::on(&root)
+            .caption(chart.title, ("sans-serif", 24))
+            .margin(16)
+            .x_label_area_size(48)
+            .y_label_area_size(72)
+            .build_cartesian_2d(x0..x1, y0..y1)
+            .map_err(|e| e.to_string())?;
+        let log_y = chart.log_y;
+        c.configure_mesh()
+            .x_desc(chart.x_label)
+            .y_desc(chart.y_label)
+            .label_style(("sans-serif", 16))
+            .axis_desc_style(("sans-serif", 18))
+            .y_label_formatter(&|v| {
+                if log_y {
+                    format!("1e{:.0}", v)
+                } else {
+                    short(*v)
+                }
+            })
+            .x_label_formatter(&|v| short(*v))
+            .draw()
+            .map_err(|e| e.to_string())?;
+        for s in series {
+            let style = ShapeStyle::from(&s.color).stroke_width(2);
+            let pts: Vec<(f64, f64)> = s
+                .points
+                .iter()
+                .filter(|(x, y)| x.is_finite() && y.is_finite() && (!log_y || *y > 0.0))
+                .map(|&(x, y)| (x, tf(y)))
+                .collect();
+            let color = s.color;
+            if s.line {
+                let anno = if s.dashed {
+                    c.draw_series(DashedLineSeries::new(pts, 8, 6, style))
+                } else {
+                    c.draw_series(LineSeries::new(pts, style))
+                }
+                .map_err(|e| e.to_string())?;
+                anno.label(&s.name)
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+            } else {
+                let anno = c
+                    .draw_series(
+                        pts.iter()
+                            .map(|&(x, y)| Circle::new((x, y), 4, color.filled())),
+                    )
+                    .map_err(|e| e.to_string())?;
+                anno.label(&s.name)
+                    .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled()));
+                if let Some(errors) = &s.errors {
+                    let bars = s.points.iter().zip(errors).filter_map(|(&(x, y), &e)| {
+                        let ok =
+                            x.is_finite() && y.is_finite() && e > 0.0 && (!log_y || y - e > 0.0);
+                        ok.then(|| ErrorBar::new_vertical(x, tf(y - e), tf(y), tf(y + e), color, 8))
+                    });
+                    c.draw_series(bars).map_err(|e| e.to_string())?;
+                }
+            }
+        }
+        c.configure_series_labels()
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .label_font(("sans-serif", 16))
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(|e| e.to_string())?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    let img = image::RgbImage::from_raw(w, h, buffer).ok_or("bad buffer")?;
+    let mut png = Vec::new();
+    image::DynamicImage::ImageRgb8(img)
+        .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+        .map_err(|e| e.to_string())?;
+    files::write_atomically(path, |w| w.write_all(&png)).map_err(|e| e.to_string())
+}
+
+fn bounds(v: &[f64]) -> (f64, f64) {
+    let lo = v.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let pad = ((hi - lo) * 0.06).max(1e-12 * hi.abs().max(1.0));
+    (lo - pad, hi + pad)
+}
+
+fn short(v: f64) -> String {
+    if v == 0.0 {
+        "0".into()
+    } else if (1e-2..1e4).contains(&v.abs()) {
+        let s = format!("{v:.3}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        format!("{v:.1e}")
+    }
+}

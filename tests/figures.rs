@@ -1,0 +1,193 @@
+//! The figures pipeline: the fit recovers a known stretched exponential
+//! within its own error bars; an ensemble killed midway and rerun gives the
+//! same data as one run straight through; every chart is written and shows
+//! something.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+use granular_gas::figures::ensemble::RunRecord;
+use granular_gas::figures::report::{alpha, gamma};
+use rand::SeedableRng;
+use rand_distr::{Distribution, Gamma};
+use rand_pcg::Pcg64Mcg;
+
+/// A record whose window histogram holds `samples` draws of
+/// f ∝ exp(-B |v|^α) (m/s, 400 bins over ±lim).
+fn synthetic(alpha_true: f64, b: f64, samples: usize, seed: u64, lim: f64) -> RunRecord {
+    // X = B |v|^α is Gamma(1/α, 1)-distributed
+    let g = Gamma::new(1.0 / alpha_true, 1.0).unwrap();
+    let mut rng = Pcg64Mcg::seed_from_u64(seed);
+    let bins = 400;
+    let mut hist = vec![0u64; bins];
+    let mut sum2 = 0.0;
+    for k in 0..samples {
+        let x: f64 = g.sample(&mut rng);
+        let v = (x / b).powf(1.0 / alpha_true) * if k % 2 == 0 { 1.0 } else { -1.0 };
+        sum2 += v * v;
+        let j = ((v + lim) / (2.0 * lim) * bins as f64).floor();
+        if (0.0..bins as f64).contains(&j) {
+            hist[j as usize] += 1;
+        }
+    }
+    RunRecord {
+        key: "synthetic".into(),
+        replica: seed as usize,
+        seed,
+        t_eq: None,
+        t_eq_err: None,
+        t_mf: None,
+        var_vx: Some(sum2 / samples as f64),
+        kurtosis: None,
+        hist_lo: -lim,
+        hist_hi: lim,
+        hist,
+        trace: Vec::new(),
+        tc_fraction: 0.0,
+        wall_s: 0.0,
+        collisions: 0,
+    }
+}
+
+#[test]
+fn the_fit_recovers_a_known_stretched_exponential_within_its_error_bars() {
+    for (alpha_true, b) in [(1.0, 3.0), (1.5, 2.0), (2.0, 0.5)] {
+        let records: Vec<RunRecord> = (0..12)
+            .map(|s| synthetic(alpha_true, b, 40_000, 100 + s, 12.0))
+            .collect();
+        let refs: Vec<&RunRecord> = records.iter().collect();
+        let fit = alpha(&refs, 5).unwrap();
+        // In units of the rms: u = v / s with s² = B^(-2/α) Γ(3/α)/Γ(1/α),
+        // so B_u = B s^α and f0_u = s f0 with f0 = α B^(1/α) / (2 Γ(1/α)).
+        let s =
+            (b.powf(-2.0 / alpha_true) * gamma(3.0 / alpha_true) / gamma(1.0 / alpha_true)).sqrt();
+        let b_u = b * s.powf(alpha_true);
+        let f0_u = s * alpha_true * b.powf(1.0 / alpha_true) / (2.0 * gamma(1.0 / alpha_true));
+        let (a, ea) = fit.unweighted;
+        let (ef0, eb) = fit.f0_b_err;
+        assert!(
+            (a - alpha_true).abs() < 3.0 * ea + 0.01,
+            "α {a} ± {ea} vs {alpha_true}"
+        );
+        assert!(
+            (fit.fit.b - b_u).abs() < 3.0 * eb + 0.01 * b_u,
+            "B {} ± {eb} vs {b_u}",
+            fit.fit.b
+        );
+        assert!(
+            (fit.fit.f0 - f0_u).abs() < 3.0 * ef0 + 0.01 * f0_u,
+            "f0 {} ± {ef0} vs {f0_u}",
+            fit.fit.f0
+        );
+        assert!(ea > 0.0 && ea < 0.1, "error bar {ea}");
+        let (w, ew) = fit.weighted;
+        assert!(
+            (w - alpha_true).abs() < 3.0 * ew + 0.01,
+            "weighted α {w} ± {ew} vs {alpha_true}"
+        );
+    }
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("granular-gas-fig-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn figures(dir: &Path, extra: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_granular-gas"))
+        .args(["figures", "--out", dir.to_str().unwrap()])
+        .args(extra)
+        .output()
+        .expect("the binary runs")
+}
+
+fn count_runs(dir: &Path) -> usize {
+    let Ok(keys) = std::fs::read_dir(dir.join("runs")) else {
+        return 0;
+    };
+    keys.flatten()
+        .map(|k| {
+            std::fs::read_dir(k.path()).map_or(0, |f| {
+                f.flatten()
+                    .filter(|e| e.path().extension().is_some_and(|x| x == "json"))
+                    .count()
+            })
+        })
+        .sum()
+}
+
+#[test]
+fn an_ensemble_killed_midway_and_rerun_gives_the_same_data() {
+    let (straight, killed) = (scratch("straight"), scratch("killed"));
+    let args = ["--only", "fig3-inset", "--runs", "6"];
+    let o = figures(&straight, &args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut child = Command::new(env!("CARGO_BIN_EXE_granular-gas"))
+        .args(["figures", "--out", killed.to_str().unwrap()])
+        .args(args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let deadline = Instant::now() + Duration::from_secs(120);
+    while count_runs(&killed) < 2 && Instant::now() < deadline {
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let _ = child.kill();
+    let _ = child.wait();
+    let done = count_runs(&killed);
+    assert!((1..6).contains(&done), "{done} runs done when killed");
+    // the merge refuses while runs are missing, and says which
+    let o = figures(&killed, &[&args[..], &["--merge"]].concat());
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("missing"));
+    let o = figures(&killed, &args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for f in ["fig3-inset.csv", "fig3-inset.json"] {
+        assert_eq!(
+            std::fs::read(straight.join(f)).unwrap(),
+            std::fs::read(killed.join(f)).unwrap(),
+            "{f} differs"
+        );
+    }
+}
+
+#[test]
+fn every_chart_is_written_and_is_not_blank() {
+    let dir = scratch("smoke");
+    let o = figures(&dir, &["--smoke"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for name in [
+        "fig2",
+        "fig3",
+        "fig3-inset",
+        "alpha-r02",
+        "relaxation",
+        "nu-scaling",
+    ] {
+        for ext in ["csv", "json"] {
+            let text = std::fs::read_to_string(dir.join(format!("{name}.{ext}"))).unwrap();
+            assert!(text.len() > 50, "{name}.{ext} is nearly empty");
+        }
+        let img = image::open(dir.join(format!("{name}.png")))
+            .unwrap()
+            .to_rgb8();
+        let ink = img
+            .pixels()
+            .filter(|p| p.0.iter().any(|&c| c < 200))
+            .count();
+        let coloured = img
+            .pixels()
+            .filter(|p| p.0.iter().max().unwrap() - p.0.iter().min().unwrap() > 80)
+            .count();
+        let total = (img.width() * img.height()) as usize;
+        assert!(ink > total / 100, "{name}.png: only {ink} dark pixels");
+        assert!(
+            coloured > 200,
+            "{name}.png: no data drawn ({coloured} coloured pixels)"
+        );
+    }
+}
