@@ -142,7 +142,7 @@ pub fn draw(path: &Path, chart: &Chart<'_>, series: &[Series]) -> Result<(), Str
             .axis_desc_style(("sans-serif", 18))
             .y_label_formatter(&|v| {
                 if log_y {
-                    format!("1e{:.0}", v)
+                    short(10f64.powf(*v))
                 } else {
                     short(*v)
                 }

@@ -471,14 +471,11 @@ pub fn write_figure(
                 rates.push(json!({"r": p.params.r, "runs": recs.len(), "fitted_rate": 0.5 * (lo + hi),
                     "mean_field_rate": mf.relaxation_rate(), "t_eq_over_t_mf_late": late.iter().map(|v| v.powi(-2)).sum::<f64>() / late.len().max(1) as f64}));
                 let c = COLORS[k % COLORS.len()];
-                series.push(Series {
-                    line: false,
-                    errors: None,
-                    dashed: false,
-                    name: format!("r = {}", p.params.r),
-                    points: pts,
-                    color: c,
-                });
+                series.push(Series::line(
+                    format!("r = {}, mean of {} runs", p.params.r, recs.len()),
+                    pts,
+                    c,
+                ));
                 series.push(Series::dashed(
                     format!("Eq. 3, r = {}", p.params.r),
                     times
