@@ -74,8 +74,17 @@ fn parse_live(items: &[String]) -> Result<Vec<(String, f64)>, Failure> {
         .collect()
 }
 
+/// The scene the window starts with when no preset is named: the paper's
+/// Fig. 3 gas (N = 1089, δ = 1, r = 0.9), which shows clustering within
+/// seconds.
+pub const DEFAULT_PRESET: &str = "fig3";
+
 pub fn gui(a: &GuiArgs) -> Result<(), Failure> {
-    let params = a.sim.params().map_err(|e| Failure::Input(e.to_string()))?;
+    let mut sim = a.sim.clone();
+    if sim.preset.is_none() {
+        sim.preset = Some(DEFAULT_PRESET.into());
+    }
+    let params = sim.params().map_err(|e| Failure::Input(e.to_string()))?;
     params
         .validate()
         .map_err(|e| Failure::Input(format!("invalid parameter: {e}")))?;
@@ -91,7 +100,7 @@ pub fn gui(a: &GuiArgs) -> Result<(), Failure> {
     let color_mode: ColorMode = a.color.map_or(ColorMode::Uniform, Into::into);
     let options = WindowOptions {
         params: params.clone(),
-        preset: a.sim.preset.clone(),
+        preset: sim.preset.clone(),
         frames: a.frames,
         screenshot: a.screenshot.clone(),
         live,
