@@ -120,6 +120,12 @@ pub fn gui(a: &GuiArgs) -> Result<(), Failure> {
             Ok(())
         }
         Err(WindowError::NoDisplay(why)) => {
+            // winit says "os error at FILE:LINE: message"; keep the message
+            let why = why
+                .rsplit(": ")
+                .next()
+                .unwrap_or(&why)
+                .trim_end_matches('.');
             eprintln!("no display ({why}): rendering a headless snapshot instead");
             let out = super::progress::run_with_progress(&params)?;
             let gpu = Gpu::headless().map_err(|e| Failure::Input(e.to_string()))?;
