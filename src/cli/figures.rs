@@ -66,7 +66,13 @@ fn shard(a: &FiguresArgs) -> Result<Option<(usize, usize)>, Failure> {
         std::env::var("SLURM_ARRAY_TASK_ID"),
         std::env::var("SLURM_ARRAY_TASK_COUNT"),
     ) {
-        (Ok(i), Ok(n)) if !a.merge => parse_shard(&format!("{i}/{n}")).map(Some),
+        (Ok(i), Ok(n)) if !a.merge => parse_shard(&format!("{i}/{n}")).map(Some).map_err(|_| {
+            Failure::Input(format!(
+                "SLURM_ARRAY_TASK_ID = {i} with SLURM_ARRAY_TASK_COUNT = {n} is no shard I/N \
+                 (a resubmission of some indices only?): give the shard explicitly, \
+                 --shard $SLURM_ARRAY_TASK_ID/N with the N of the whole array"
+            ))
+        }),
         _ => Ok(None),
     }
 }
