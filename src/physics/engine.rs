@@ -649,7 +649,7 @@ impl Simulation {
         }
         // Same velocity: only the row or column that came into reach is new.
         let me = self.disks[i];
-        let mut best = (p.collision - self.time, p.partner);
+        let mut best = (p.collision - self.time, p.partner, p.partner_events);
         let step = if p.forward { 1 } else { -1 };
         if axis == 0 {
             let (nx, sx) = self.cells.neighbour(cx, step);
@@ -720,7 +720,7 @@ impl Simulation {
     fn predict(&mut self, i: usize) {
         let me = self.disks[i];
         let (cx, cy) = self.cells.coords(me.cell as usize);
-        let mut best = (f64::INFINITY, u32::MAX);
+        let mut best = (f64::INFINITY, u32::MAX, 0);
         for oy in -1..=1 {
             let (ny, sy) = self.cells.neighbour(cy, oy);
             for ox in -1..=1 {
@@ -734,7 +734,7 @@ impl Simulation {
     /// Earliest contact of disk `i` (state `me`, at the present) with the
     /// disks of cell `c`, whose positions are shifted by `shift` (m).
     #[inline(always)]
-    fn scan(&self, me: &Disk, c: usize, shift: [f64; 2], best: &mut (f64, u32)) {
+    fn scan(&self, me: &Disk, c: usize, shift: [f64; 2], best: &mut (f64, u32, u32)) {
         let now = self.time;
         for &k in self.cells.members(c) {
             let o = &self.disks[k as usize];
@@ -747,7 +747,7 @@ impl Simulation {
             let t = contact_time(dr, dv, self.sigma2);
             // Disk i itself has dr = dv = 0 and so t = ∞: no test needed.
             if t < best.0 {
-                *best = (t, k);
+                *best = (t, k, o.events);
             }
         }
     }
@@ -755,7 +755,7 @@ impl Simulation {
     /// Stores disk `i`'s best collision `(delay, partner)` and its next
     /// crossing, and updates the queue.
     #[inline]
-    fn store(&mut self, i: usize, me: &Disk, best: (f64, u32)) {
+    fn store(&mut self, i: usize, me: &Disk, best: (f64, u32, u32)) {
         let now = self.time;
         let (crossing, axis, forward) = self.next_crossing(me);
         let p = if best.0.is_finite() {
@@ -763,7 +763,7 @@ impl Simulation {
                 collision: now + best.0,
                 crossing,
                 partner: best.1,
-                partner_events: self.disks[best.1 as usize].events,
+                partner_events: best.2,
                 axis,
                 forward,
             }
