@@ -224,6 +224,19 @@ fn bad_checkpoints_and_contradicting_flags_are_refused_and_change_nothing() {
     assert!(err.contains("--r 0.5") && err.contains("0.9"), "{err}");
     assert!(!dump.exists());
     assert_eq!(std::fs::read(&ckpt).unwrap(), good);
+    // the same preset and overrides as the checkpoint's run: no contradiction
+    let o = granular_gas(&[
+        "run",
+        "--resume",
+        s(&ckpt),
+        "--preset",
+        "fig3",
+        "--t-end",
+        "2",
+        "--dump",
+        s(&dump),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let o = granular_gas(&["run", "--resume", s(&dir.join("absent.ckpt"))]);
     assert_eq!(o.status.code(), Some(2));
 }

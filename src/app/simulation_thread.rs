@@ -149,6 +149,8 @@ pub struct Worker {
     histogram: Histogram,
     samples: u64,
     rate_clock: (Instant, u64, f64),
+    /// Tallies at switch-on (the counters shown start there).
+    on: crate::physics::Tallies,
     collisions_per_s: f64,
     real_time_factor: f64,
 }
@@ -170,6 +172,7 @@ impl Worker {
             histogram: Histogram::new(-DISTRIBUTION_RANGE, DISTRIBUTION_RANGE, DISTRIBUTION_BINS),
             samples: 0,
             rate_clock: (Instant::now(), 0, 0.0),
+            on: crate::physics::Tallies::default(),
             collisions_per_s: 0.0,
             real_time_factor: 0.0,
         }
@@ -192,12 +195,9 @@ impl Worker {
 
     /// Builds the gas anew from the parameters: lattice, Maxwellian,
     /// elastic equilibration, switch-on.
+    /// If the new gas cannot be built (a packing the lattice cannot hold),
+    /// the old state stays and the failure is shown.
     pub fn reset(&mut self) {
-        self.sim = None;
-        self.history.clear();
-        self.history_stride = 1;
-        self.history_skip = 0;
-        self.reset_distribution();
         let params = resolved(&self.params);
         let built = initial_simulation(&params).and_then(|(mut sim, _)| {
             equilibrate_and_switch_on(&mut sim, &params, &mut |_| {})?;
@@ -205,6 +205,12 @@ impl Worker {
         });
         match built {
             Ok(sim) => {
+                self.history.clear();
+                self.history_stride = 1;
+                self.history_skip = 0;
+                self.reset_distribution();
+                self.on = sim.tallies();
+                self.rate_clock = (Instant::now(), self.on.counts.collisions, 0.0);
                 self.change = [0.0, sim.temperature()];
                 self.sim = Some(sim);
                 self.status = if self.paused {
@@ -359,8 +365,8 @@ impl Worker {
                 t0 + dt.clamp(1e-9, 1.0)
             }
         };
-        // never more than one driving period per chunk, so the window sees
-        // the gas often
+        // at most ten driving periods (or mean free times) per chunk, so
+        // commands are read and snapshots published often
         let chunk = target.min(t0 + 10.0 * self.step_length());
         self.advance_to(chunk);
     }
@@ -426,9 +432,41 @@ impl Worker {
         })
     }
 
+    /// A snapshot that carries only the parameters and the status (no
+    /// disks): for a failure before any gas was built, or one in building a
+    /// snapshot.
+    pub fn failure_snapshot(&self) -> Snapshot {
+        Snapshot {
+            params: self.params.clone(),
+            time: 0.0,
+            temperature: 0.0,
+            side: self.params.side(),
+            radius: self.params.a,
+            positions: Vec::new(),
+            color_data: Vec::new(),
+            color_mode: self.color_mode,
+            collisions: 0,
+            tc_activations: 0,
+            collisions_per_s: 0.0,
+            real_time_factor: 0.0,
+            history: Vec::new(),
+            change: [0.0, 0.0],
+            distribution: None,
+            status: self.status.clone(),
+            engine: EngineSettings {
+                restitution: self.params.r,
+                delta: None,
+                kick_std: None,
+            },
+        }
+    }
+
     /// The snapshot of the present state.
     pub fn snapshot(&self) -> Option<Snapshot> {
-        let sim = self.sim.as_ref()?;
+        let Some(sim) = self.sim.as_ref() else {
+            // nothing built yet: only a failure has something to show
+            return matches!(self.status, Status::Failed(_)).then(|| self.failure_snapshot());
+        };
         let positions = sim.positions();
         let g = sim.geometry();
         let color_data = match self.color_mode {
@@ -460,8 +498,8 @@ impl Worker {
             positions,
             color_data,
             color_mode: self.color_mode,
-            collisions: t.counts.collisions,
-            tc_activations: t.counts.tc_activations,
+            collisions: t.counts.collisions - self.on.counts.collisions,
+            tc_activations: t.counts.tc_activations - self.on.counts.tc_activations,
             collisions_per_s: if self.is_running() {
                 self.collisions_per_s
             } else {
@@ -578,7 +616,13 @@ fn run(params: Params, commands: Receiver<Command>, out: Arc<Mailbox<Snapshot>>)
         if last_publish.elapsed() >= PUBLISH_EVERY || pending.is_some() {
             let snap = match pending.take() {
                 Some(s) if !worker.is_running() => Some(s),
-                _ => worker.snapshot(),
+                _ => match catch_unwind(AssertUnwindSafe(|| worker.snapshot())) {
+                    Ok(s) => s,
+                    Err(p) => {
+                        worker.fail(panic_message(p));
+                        Some(worker.failure_snapshot())
+                    }
+                },
             };
             if let Some(s) = snap
                 && let Err(back) = out.try_publish(s)
@@ -659,6 +703,24 @@ mod tests {
         w.apply(Command::Reset(Box::new(small())));
         w.apply(Command::SetPaused(false));
         assert!(w.is_running());
+    }
+
+    #[test]
+    fn a_gas_that_cannot_be_built_is_reported_and_the_old_one_stays() {
+        // nu = 0.8 passes validation (below close packing) but no lattice
+        // of 100 disks fits: the failure must reach the window
+        let dense = Params { nu: 0.8, ..small() };
+        let mut w = Worker::new(dense.clone());
+        w.reset();
+        let s = w.snapshot().expect("a failure snapshot");
+        assert!(matches!(s.status, Status::Failed(_)), "{:?}", s.status);
+        assert!(s.positions.is_empty());
+        let mut w = Worker::new(small());
+        w.reset();
+        w.apply(Command::Reset(Box::new(dense)));
+        let s = w.snapshot().unwrap();
+        assert!(matches!(s.status, Status::Failed(_)));
+        assert_eq!(s.positions.len(), 100, "the old gas stays on screen");
     }
 
     #[test]

@@ -155,15 +155,16 @@ pub fn run_window(options: WindowOptions) -> Result<WindowReport, WindowError> {
     event_loop
         .run_app(&mut app)
         .map_err(|e| WindowError::NoDisplay(e.to_string()))?;
-    app.sim.stop();
-    if let Some(e) = app.error.take() {
-        return Err(e);
-    }
+    // clocks first: stopping the thread may wait for an equilibration
     let wall_s = app.opened.elapsed().as_secs_f64();
     let fps = match app.first_frame {
         Some(t) if app.frames > 1 => (app.frames - 1) as f64 / t.elapsed().as_secs_f64(),
         _ => 0.0,
     };
+    app.sim.stop();
+    if let Some(e) = app.error.take() {
+        return Err(e);
+    }
     let latest = app.latest.as_ref();
     Ok(WindowReport {
         frames: app.frames,
@@ -273,7 +274,13 @@ impl App {
             })?;
         // egui draws in gamma space: prefer a non-sRGB surface format.
         let caps = surface.get_capabilities(&adapter);
-        if let Some(f) = caps.formats.iter().find(|f| !f.is_srgb()) {
+        // (8-bit only: the screenshot read-back and the renderer expect it)
+        if let Some(f) = caps.formats.iter().find(|f| {
+            matches!(
+                f,
+                wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Rgba8Unorm
+            )
+        }) {
             config.format = *f;
         }
         config.usage |= wgpu::TextureUsages::RENDER_ATTACHMENT;
@@ -591,6 +598,10 @@ impl App {
         }
 
         // ---- bookkeeping ----
+        // scripted runs count frames from the first state shown
+        if self.options.frames.is_some() && self.latest.is_none() {
+            return;
+        }
         self.frames += 1;
         if self.first_frame.is_none() {
             self.first_frame = Some(Instant::now());

@@ -103,12 +103,12 @@ impl SimArgs {
     pub fn contradictions(&self, p: &Params) -> Vec<String> {
         let mut out = Vec::new();
         if let Some(name) = &self.preset {
-            match Preset::find(name) {
-                None => out.push(format!("--preset {name}: no such preset")),
-                Some(preset) => {
-                    let q = preset.params();
-                    if (q.n, q.nu, q.r, q.delta, q.h_dr, q.f_dr)
-                        != (p.n, p.nu, p.r, p.delta, p.h_dr, p.f_dr)
+            // the preset with the flags given on top of it
+            match self.params() {
+                Err(_) => out.push(format!("--preset {name}: no such preset")),
+                Ok(q) => {
+                    if (q.n, q.nu, q.r, q.delta, q.h_dr, q.f_dr, q.t_end)
+                        != (p.n, p.nu, p.r, p.delta, p.h_dr, p.f_dr, p.t_end)
                     {
                         out.push(format!("--preset {name} describes another scene"));
                     }

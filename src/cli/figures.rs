@@ -66,13 +66,24 @@ fn shard(a: &FiguresArgs) -> Result<Option<(usize, usize)>, Failure> {
         std::env::var("SLURM_ARRAY_TASK_ID"),
         std::env::var("SLURM_ARRAY_TASK_COUNT"),
     ) {
-        (Ok(i), Ok(n)) if !a.merge => parse_shard(&format!("{i}/{n}")).map(Some).map_err(|_| {
-            Failure::Input(format!(
-                "SLURM_ARRAY_TASK_ID = {i} with SLURM_ARRAY_TASK_COUNT = {n} is no shard I/N \
-                 (a resubmission of some indices only?): give the shard explicitly, \
-                 --shard $SLURM_ARRAY_TASK_ID/N with the N of the whole array"
-            ))
-        }),
+        (Ok(id), Ok(n)) if !a.merge => {
+            // arrays may start above 0 and step: shard = (id - min) / step
+            let num = |v: &str| std::env::var(v).ok().and_then(|s| s.parse::<usize>().ok());
+            let min = num("SLURM_ARRAY_TASK_MIN").unwrap_or(0);
+            let step = num("SLURM_ARRAY_TASK_STEP").unwrap_or(1).max(1);
+            let i = id
+                .parse::<usize>()
+                .ok()
+                .and_then(|v| v.checked_sub(min))
+                .map_or_else(|| id.clone(), |d| (d / step).to_string());
+            parse_shard(&format!("{i}/{n}")).map(Some).map_err(|_| {
+                Failure::Input(format!(
+                    "SLURM_ARRAY_TASK_ID = {id} with SLURM_ARRAY_TASK_COUNT = {n} is no shard I/N \
+                     (a resubmission of some indices only?): give the shard explicitly, \
+                     --shard $SLURM_ARRAY_TASK_ID/N with the N of the whole array"
+                ))
+            })
+        }
         _ => Ok(None),
     }
 }

@@ -120,21 +120,25 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
     };
     // next frame and checkpoint times: the multiples of their intervals
     // after now (a fresh run also writes the frame at t = 0)
-    let after = |dt: f64, t: f64| ((t / dt + 1e-9).floor() + 1.0) * dt;
-    let mut next_frame = every.map(|dt| {
+    // Times are k·dt with an integer k (never sums of dt, which drift), so
+    // a resumed run hits the same instants as an uninterrupted one.
+    let tol = 1e-9;
+    let index_after = |dt: f64, t: f64| (t / dt + tol).floor() as u64 + 1;
+    let mut frame_k = every.map(|dt| {
         if a.resume.is_none() {
-            0.0
+            0
         } else {
-            after(dt, state.time())
+            index_after(dt, state.time())
         }
     });
-    let mut next_checkpoint = checkpoint_every.map(|dt| after(dt, state.time()));
+    let mut checkpoint_k = checkpoint_every.map(|dt| index_after(dt, state.time()));
     let mut bar = super::progress::Bar::new(t_end);
     loop {
         // frames falling before the next sample are written at their own time
-        while let (Some(tf), Some(dt), Some(w)) = (next_frame, every, trajectory.as_mut()) {
+        while let (Some(k), Some(dt), Some(w)) = (frame_k, every, trajectory.as_mut()) {
+            let tf = k as f64 * dt;
             let next_sample = state.next_sample_time().unwrap_or(t_end);
-            if tf > next_sample + 1e-12 * t_end || tf > t_end * (1.0 + 1e-12) {
+            if tf > next_sample + tol * dt || tf > t_end + tol * dt {
                 break;
             }
             state
@@ -142,22 +146,26 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
                 .advance_to(tf.min(t_end))
                 .map_err(RunError::from)?;
             w.write_frame(&state.current(), state.frame_info())?;
-            next_frame = Some(tf + dt);
+            frame_k = Some(k + 1);
         }
         if state.is_done() {
             break;
         }
         state.step()?;
         bar.update(Progress::Running(state.time()));
-        if let (Some(tc), Some(dt), Some(path)) = (next_checkpoint, checkpoint_every, &a.checkpoint)
-            && state.time() >= tc - 1e-12 * t_end
+        if let (Some(k), Some(dt), Some(path)) = (checkpoint_k, checkpoint_every, &a.checkpoint)
+            && state.time() >= k as f64 * dt - tol * dt
         {
+            // frames before the checkpoint reach the disk before it does
+            if let Some(w) = trajectory.as_mut() {
+                w.sync()?;
+            }
             let elapsed = started.elapsed().as_secs_f64();
             state.add_wall_time(elapsed);
             let saved = checkpoint::save(path, &state);
             state.add_wall_time(-elapsed);
             saved?;
-            next_checkpoint = Some(after(dt, state.time()));
+            checkpoint_k = Some(index_after(dt, state.time()));
         }
     }
     bar.finish();

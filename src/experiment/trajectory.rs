@@ -81,6 +81,15 @@ impl TrajectoryWriter {
         Ok(w)
     }
 
+    /// Forces the frames written so far onto the disk (before a checkpoint,
+    /// so that a checkpoint never survives frames that came before it).
+    pub fn sync(&mut self) -> Result<(), FileError> {
+        self.file.sync_data().map_err(|source| FileError::Io {
+            path: self.path.clone(),
+            source,
+        })
+    }
+
     /// Frames in the file.
     pub fn frames(&self) -> usize {
         self.frames

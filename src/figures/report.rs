@@ -54,8 +54,13 @@ pub fn paper_style(value: f64, error: f64) -> String {
     if !(error.is_finite() && error > 0.0) {
         return format!("{value:.3}");
     }
-    let decimals = (-error.log10()).ceil().max(0.0) as usize;
-    let digits = (error * 10f64.powi(decimals as i32)).round() as u64;
+    let mut decimals = (-error.log10()).ceil().max(0.0) as usize;
+    let mut digits = (error * 10f64.powi(decimals as i32)).round() as u64;
+    if digits >= 10 && decimals > 0 {
+        // 0.096 rounds to 0.10: one digit fewer
+        decimals -= 1;
+        digits = (error * 10f64.powi(decimals as i32)).round() as u64;
+    }
     format!("{value:.decimals$}({digits})")
 }
 
@@ -573,5 +578,6 @@ mod tests {
         assert_eq!(paper_style(1.0512, 0.09), "1.05(9)");
         assert_eq!(paper_style(2.1, 0.09), "2.10(9)");
         assert_eq!(paper_style(1.02, 0.06), "1.02(6)");
+        assert_eq!(paper_style(1.0512, 0.096), "1.1(1)");
     }
 }
