@@ -95,6 +95,8 @@ pub struct Chart<'a> {
     pub y_label: &'a str,
     /// Plot log10 of y, labelled as powers of ten.
     pub log_y: bool,
+    /// Legend in the upper left corner (else upper right).
+    pub legend_left: bool,
 }
 
 /// Draws `series` into a 900 × 620 PNG at `path`.
@@ -191,7 +193,11 @@ pub fn draw(path: &Path, chart: &Chart<'_>, series: &[Series]) -> Result<(), Str
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .label_font(("sans-serif", 16))
-            .position(SeriesLabelPosition::UpperRight)
+            .position(if chart.legend_left {
+                SeriesLabelPosition::UpperLeft
+            } else {
+                SeriesLabelPosition::UpperRight
+            })
             .draw()
             .map_err(|e| e.to_string())?;
         root.present().map_err(|e| e.to_string())?;
@@ -212,7 +218,7 @@ fn bounds(v: &[f64]) -> (f64, f64) {
 }
 
 fn short(v: f64) -> String {
-    if v == 0.0 {
+    if v.abs() < 1e-9 {
         "0".into()
     } else if (1e-2..1e4).contains(&v.abs()) {
         let s = format!("{v:.3}");

@@ -276,6 +276,7 @@ pub fn write_figure(
                 x_label: "restitution r",
                 y_label: "T_eq / T_mf",
                 log_y: false,
+                legend_left: false,
             };
             json = json!({"figure": name, "points": points_json,
                 "maxwellian_closure": "T_mf with the heating times Γ(1+δ): ratio Γ(1+δ)^(2/(3-2δ))"});
@@ -284,6 +285,7 @@ pub fn write_figure(
             csv.push_str("label,n,r,delta,runs,alpha,alpha_err,alpha_weighted,alpha_weighted_err,f0,b,kurtosis,bins_fitted\n");
             let mut pts_json = Vec::new();
             let mut by_n: Groups<usize> = Vec::new();
+            let mut weighted_by_n: Vec<(usize, Vec<(f64, f64)>)> = Vec::new();
             for (k, p) in plan.points.iter().enumerate() {
                 let recs = of(p);
                 let Some(a) = alpha(&recs, 1000 + k as u64) else {
@@ -319,8 +321,21 @@ pub fn write_figure(
                     Some((_, v)) => v.push((x, a.unweighted.0, a.unweighted.1)),
                     None => by_n.push((prm.n, vec![(x, a.unweighted.0, a.unweighted.1)])),
                 }
+                match weighted_by_n.iter_mut().find(|(n, _)| *n == prm.n) {
+                    Some((_, v)) => v.push((x, a.weighted.0)),
+                    None => weighted_by_n.push((prm.n, vec![(x, a.weighted.0)])),
+                }
             }
             for (k, (n, pts)) in by_n.iter().enumerate() {
+                let weighted = &weighted_by_n[k].1;
+                series.push(Series {
+                    name: format!("N = {n} (count-weighted fit)"),
+                    points: weighted.clone(),
+                    errors: None,
+                    line: false,
+                    dashed: false,
+                    color: COLORS[k + 3],
+                });
                 series.push(Series::data(
                     format!("N = {n} (unweighted fit)"),
                     pts.iter().map(|p| (p.0, p.1)).collect(),
@@ -330,6 +345,22 @@ pub fn write_figure(
                     COLORS[k],
                 ));
             }
+            // the paper's values (PHYSICS-NOTES.md)
+            let paper: Vec<(f64, f64, f64)> = if name == "alpha-r02" {
+                vec![(-0.5, 2.10, 0.09), (-0.25, 1.90, 0.09), (0.5, 1.10, 0.07)]
+            } else {
+                vec![(0.9, 1.05, 0.09), (0.95, 1.02, 0.06)]
+            };
+            series.push(Series::data(
+                if name == "alpha-r02" {
+                    "paper"
+                } else {
+                    "paper (N = 1089 at 0.9, 11025 at 0.95)"
+                },
+                paper.iter().map(|p| (p.0, p.1)).collect(),
+                paper.iter().map(|p| p.2).collect(),
+                COLORS[6],
+            ));
             if name == "alpha-r02" {
                 series.push(Series::dashed(
                     "large-velocity theory (3 - 2δ)/2",
@@ -341,6 +372,7 @@ pub fn write_figure(
                     x_label: "δ",
                     y_label: "α",
                     log_y: false,
+                    legend_left: false,
                 };
             } else {
                 series.push(Series::dashed(
@@ -350,6 +382,7 @@ pub fn write_figure(
                 ));
                 chart = Chart {
                     title: "α of f(v_x) against r (δ = 1)",
+                    legend_left: true,
                     x_label: "restitution r",
                     y_label: "α",
                     log_y: false,
@@ -407,6 +440,7 @@ pub fn write_figure(
                 x_label: "v_x / rms",
                 y_label: "f",
                 log_y: true,
+                legend_left: false,
             };
             json = json!({"figure": name, "runs": recs.len(), "alpha": a, "alpha_paper_style": paper_style(a.unweighted.0, a.unweighted.1),
                 "alpha_weighted_paper_style": paper_style(a.weighted.0, a.weighted.1), "paper": "1.05(9)"});
@@ -496,6 +530,7 @@ pub fn write_figure(
                 x_label: "t (s)",
                 y_label: "T / T_mf",
                 log_y: true,
+                legend_left: false,
             };
             json = json!({"figure": name, "rates": rates, "mean_field": "rate (3/2 - δ) G_r A sqrt(T_mf) = H_dr/2 at δ = 1, for every r"});
         }
@@ -538,6 +573,7 @@ pub fn write_figure(
                 x_label: "ν",
                 y_label: "T_eq",
                 log_y: true,
+                legend_left: false,
             };
             json = json!({"figure": name, "csv": format!("{name}.csv")});
         }
