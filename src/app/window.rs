@@ -19,6 +19,7 @@ use crate::experiment::files;
 use crate::physics::Params;
 use crate::picture::ColorMode;
 use crate::render::color::{Palette, viridis};
+use crate::render::headless::Readback;
 use crate::render::{DiskRenderer, Rgba, Scene, View};
 
 /// How the window is started.
@@ -251,21 +252,8 @@ impl App {
                  (apt-get install mesa-vulkan-drivers libegl1 libgl1-mesa-dri)"
             ))
         })?;
-        let info = adapter.get_info();
-        let adapter_name = format!("{} ({:?}, {})", info.name, info.backend, info.driver);
-        let limits = if info.backend == wgpu::Backend::Gl {
-            wgpu::Limits::downlevel_webgl2_defaults()
-        } else {
-            wgpu::Limits::default()
-        }
-        .using_resolution(adapter.limits());
-        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
-            label: Some("granular-gas window"),
-            required_features: wgpu::Features::empty(),
-            required_limits: limits,
-            ..Default::default()
-        }))
-        .map_err(|e| WindowError::Graphics(e.to_string()))?;
+        let (adapter_name, device, queue) = crate::render::headless::open_device(&adapter)
+            .map_err(|e| WindowError::Graphics(e.to_string()))?;
         let size = window.inner_size();
         let mut config = surface
             .get_default_config(&adapter, size.width.max(1), size.height.max(1))
@@ -569,7 +557,7 @@ impl App {
         });
         let mut pending_shot = None;
         if let Some(texture) = &shot {
-            pending_shot = Some(read_back_start(gfx, &mut encoder, texture));
+            pending_shot = Some(Readback::record(&gfx.device, &mut encoder, texture));
         }
         gfx.queue
             .submit(extra.into_iter().chain(std::iter::once(encoder.finish())));
@@ -632,88 +620,10 @@ fn requests_path(options: &WindowOptions, by_user: bool) -> PathBuf {
     }
 }
 
-struct Readback {
-    buffer: wgpu::Buffer,
-    padded: u32,
-    width: u32,
-    height: u32,
-    bgra: bool,
-}
-
-fn read_back_start(
-    gfx: &Graphics,
-    encoder: &mut wgpu::CommandEncoder,
-    texture: &wgpu::Texture,
-) -> Readback {
-    let (width, height) = (gfx.config.width, gfx.config.height);
-    let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-    let padded = (width * 4).div_ceil(align) * align;
-    let buffer = gfx.device.create_buffer(&wgpu::BufferDescriptor {
-        label: Some("screenshot readback"),
-        size: padded as u64 * height as u64,
-        usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-        mapped_at_creation: false,
-    });
-    encoder.copy_texture_to_buffer(
-        texture.as_image_copy(),
-        wgpu::TexelCopyBufferInfo {
-            buffer: &buffer,
-            layout: wgpu::TexelCopyBufferLayout {
-                offset: 0,
-                bytes_per_row: Some(padded),
-                rows_per_image: None,
-            },
-        },
-        wgpu::Extent3d {
-            width,
-            height,
-            depth_or_array_layers: 1,
-        },
-    );
-    let bgra = matches!(
-        gfx.config.format,
-        wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb
-    );
-    Readback {
-        buffer,
-        padded,
-        width,
-        height,
-        bgra,
-    }
-}
-
 fn finish_screenshot(gfx: &Graphics, r: Readback, path: &std::path::Path) -> Result<(), String> {
-    let (tx, rx) = std::sync::mpsc::channel();
-    r.buffer
-        .slice(..)
-        .map_async(wgpu::MapMode::Read, move |res| drop(tx.send(res)));
-    gfx.device
-        .poll(wgpu::PollType::wait_indefinitely())
+    let img = r
+        .finish(&gfx.device)
         .map_err(|e| format!("screenshot: {e}"))?;
-    rx.recv()
-        .map_err(|e| format!("screenshot: {e}"))?
-        .map_err(|e| format!("screenshot: {e}"))?;
-    let mut pixels = Vec::with_capacity((r.width * r.height * 4) as usize);
-    {
-        let data = r
-            .buffer
-            .slice(..)
-            .get_mapped_range()
-            .map_err(|e| format!("screenshot: {e}"))?;
-        for row in data.chunks_exact(r.padded as usize) {
-            for px in row[..(r.width * 4) as usize].chunks_exact(4) {
-                if r.bgra {
-                    pixels.extend_from_slice(&[px[2], px[1], px[0], 255]);
-                } else {
-                    pixels.extend_from_slice(&[px[0], px[1], px[2], 255]);
-                }
-            }
-        }
-    }
-    r.buffer.unmap();
-    let img = image::RgbaImage::from_raw(r.width, r.height, pixels)
-        .ok_or_else(|| "screenshot: wrong pixel count".to_string())?;
     let png = crate::cli::encode_png(&img).map_err(|e| format!("screenshot: {e}"))?;
     files::write_atomically(path, |w| w.write_all(&png)).map_err(|e| e.to_string())
 }

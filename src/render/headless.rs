@@ -72,24 +72,7 @@ impl Gpu {
             ..Default::default()
         }))
         .map_err(|e| RenderError::NoAdapter(format!("backends {backends:?}: {e}")))?;
-        let info = adapter.get_info();
-        let name = format!("{} ({:?}, {})", info.name, info.backend, info.driver);
-        let limits = if info.backend == wgpu::Backend::Gl {
-            wgpu::Limits::downlevel_webgl2_defaults()
-        } else {
-            wgpu::Limits::default()
-        }
-        .using_resolution(adapter.limits());
-        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
-            label: Some("granular-gas"),
-            required_features: wgpu::Features::empty(),
-            required_limits: limits,
-            ..Default::default()
-        }))
-        .map_err(|e| RenderError::NoDevice {
-            adapter: name.clone(),
-            error: e.to_string(),
-        })?;
+        let (name, device, queue) = open_device(&adapter)?;
         Ok(Gpu {
             device,
             queue,
@@ -131,16 +114,6 @@ impl Gpu {
         let target = texture.create_view(&wgpu::TextureViewDescriptor::default());
         renderer.prepare(&self.device, &self.queue, scene, view, width, height);
 
-        // Rows of the copy must be a multiple of 256 bytes.
-        let unpadded = width * 4;
-        let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
-        let padded = unpadded.div_ceil(align) * align;
-        let readback = self.device.create_buffer(&wgpu::BufferDescriptor {
-            label: Some("readback"),
-            size: padded as u64 * height as u64,
-            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
-            mapped_at_creation: false,
-        });
         let mut encoder = self
             .device
             .create_command_encoder(&wgpu::CommandEncoderDescriptor {
@@ -162,49 +135,126 @@ impl Gpu {
             });
             renderer.draw(&mut pass);
         }
+        let readback = Readback::record(&self.device, &mut encoder, &texture);
+        self.queue.submit(std::iter::once(encoder.finish()));
+        readback.finish(&self.device)
+    }
+}
+
+/// Name (with backend and driver), device and queue of `adapter`, with
+/// limits a software GL adapter also grants.
+pub fn open_device(
+    adapter: &wgpu::Adapter,
+) -> Result<(String, wgpu::Device, wgpu::Queue), RenderError> {
+    let info = adapter.get_info();
+    let name = format!("{} ({:?}, {})", info.name, info.backend, info.driver);
+    let limits = if info.backend == wgpu::Backend::Gl {
+        wgpu::Limits::downlevel_webgl2_defaults()
+    } else {
+        wgpu::Limits::default()
+    }
+    .using_resolution(adapter.limits());
+    let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+        label: Some("granular-gas"),
+        required_features: wgpu::Features::empty(),
+        required_limits: limits,
+        ..Default::default()
+    }))
+    .map_err(|e| RenderError::NoDevice {
+        adapter: name.clone(),
+        error: e.to_string(),
+    })?;
+    Ok((name, device, queue))
+}
+
+/// Reading an 8-bit RGBA or BGRA texture back into an image: the copy is
+/// recorded into the frame's encoder, the pixels taken once it is submitted.
+pub struct Readback {
+    buffer: wgpu::Buffer,
+    padded: u32,
+    width: u32,
+    height: u32,
+    bgra: bool,
+}
+
+impl Readback {
+    /// Records the copy of `texture` into a buffer whose rows are padded to
+    /// the 256 bytes wgpu requires.
+    pub fn record(
+        device: &wgpu::Device,
+        encoder: &mut wgpu::CommandEncoder,
+        texture: &wgpu::Texture,
+    ) -> Self {
+        let (width, height) = (texture.width(), texture.height());
+        let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let padded = (width * 4).div_ceil(align) * align;
+        let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("readback"),
+            size: padded as u64 * height as u64,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
         encoder.copy_texture_to_buffer(
             texture.as_image_copy(),
             wgpu::TexelCopyBufferInfo {
-                buffer: &readback,
+                buffer: &buffer,
                 layout: wgpu::TexelCopyBufferLayout {
                     offset: 0,
                     bytes_per_row: Some(padded),
                     rows_per_image: None,
                 },
             },
-            wgpu::Extent3d {
-                width,
-                height,
-                depth_or_array_layers: 1,
-            },
+            texture.size(),
         );
-        let submission = self.queue.submit(std::iter::once(encoder.finish()));
+        let bgra = matches!(
+            texture.format(),
+            wgpu::TextureFormat::Bgra8Unorm | wgpu::TextureFormat::Bgra8UnormSrgb
+        );
+        Readback {
+            buffer,
+            padded,
+            width,
+            height,
+            bgra,
+        }
+    }
+
+    /// Waits for the submitted copy and returns the pixels as RGBA.
+    pub fn finish(self, device: &wgpu::Device) -> Result<RgbaImage, RenderError> {
+        let fail = |e: String| RenderError::Readback(e);
         let (tx, rx) = std::sync::mpsc::channel();
-        readback
+        self.buffer
             .slice(..)
             .map_async(wgpu::MapMode::Read, move |r| drop(tx.send(r)));
-        self.device
+        device
             .poll(wgpu::PollType::Wait {
-                submission_index: Some(submission),
+                submission_index: None,
                 timeout: Some(Duration::from_secs(600)),
             })
-            .map_err(|e| RenderError::Readback(e.to_string()))?;
+            .map_err(|e| fail(e.to_string()))?;
         rx.recv()
-            .map_err(|e| RenderError::Readback(e.to_string()))?
-            .map_err(|e| RenderError::Readback(e.to_string()))?;
-        let mut pixels = Vec::with_capacity((unpadded * height) as usize);
+            .map_err(|e| fail(e.to_string()))?
+            .map_err(|e| fail(e.to_string()))?;
+        let row = (self.width * 4) as usize;
+        let mut pixels = Vec::with_capacity(row * self.height as usize);
         {
-            let data = readback
+            let data = self
+                .buffer
                 .slice(..)
                 .get_mapped_range()
-                .map_err(|e| RenderError::Readback(e.to_string()))?;
-            for row in data.chunks_exact(padded as usize) {
-                pixels.extend_from_slice(&row[..unpadded as usize]);
+                .map_err(|e| fail(e.to_string()))?;
+            for padded_row in data.chunks_exact(self.padded as usize) {
+                pixels.extend_from_slice(&padded_row[..row]);
             }
         }
-        readback.unmap();
-        RgbaImage::from_raw(width, height, pixels)
-            .ok_or_else(|| RenderError::Readback("wrong number of pixels".into()))
+        self.buffer.unmap();
+        if self.bgra {
+            for px in pixels.chunks_exact_mut(4) {
+                px.swap(0, 2);
+            }
+        }
+        RgbaImage::from_raw(self.width, self.height, pixels)
+            .ok_or_else(|| fail("wrong number of pixels".into()))
     }
 }
 
