@@ -215,10 +215,25 @@ pub struct RunOutput {
     pub final_state: FinalState,
 }
 
-/// Builds the initial state of `params` (validated): lattice positions,
-/// Maxwellian velocities at the starting temperature, and the generator
-/// that goes on to drive the kicks.
-pub fn initial_simulation(params: &Params) -> Result<(Simulation, Lattice), RunError> {
+/// The initial state of `params` (validated): lattice positions (m),
+/// Maxwellian velocities (m/s) at the starting temperature, the geometry,
+/// and the generator that goes on to drive the kicks. Both methods, the
+/// engine and the soft disks, start from it.
+pub struct InitialState {
+    /// Positions, m.
+    pub positions: Vec<[f64; 2]>,
+    /// Velocities, m/s.
+    pub velocities: Vec<[f64; 2]>,
+    /// Box, radius, mass, reference speed.
+    pub geometry: Geometry,
+    /// The lattice the disks start on.
+    pub lattice: Lattice,
+    /// The random stream after the velocities were drawn.
+    pub rng: Pcg64Mcg,
+}
+
+/// Builds the [`InitialState`] of `params`.
+pub fn initial_state(params: &Params) -> Result<InitialState, RunError> {
     params.validate()?;
     let side = params.side();
     let (positions, lattice) = lattice_positions(params.n, side, 2.0 * params.a)?;
@@ -231,9 +246,22 @@ pub fn initial_simulation(params: &Params) -> Result<(Simulation, Lattice), RunE
         mass: params.m,
         v_r: params.v_r,
     };
-    Ok((
-        Simulation::new(geometry, &positions, &velocities, rng),
+    Ok(InitialState {
+        positions,
+        velocities,
+        geometry,
         lattice,
+        rng,
+    })
+}
+
+/// Builds the initial simulation of `params` (validated) from its
+/// [`InitialState`].
+pub fn initial_simulation(params: &Params) -> Result<(Simulation, Lattice), RunError> {
+    let s = initial_state(params)?;
+    Ok((
+        Simulation::new(s.geometry, &s.positions, &s.velocities, s.rng),
+        s.lattice,
     ))
 }
 

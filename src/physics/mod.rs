@@ -9,6 +9,7 @@ pub mod engine;
 pub mod initial;
 pub mod params;
 pub mod queue;
+pub mod soft_disks;
 pub mod theory;
 
 pub use engine::{Disk, EngineError, EventCounts, Geometry, Simulation, Tallies};
