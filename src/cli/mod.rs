@@ -12,6 +12,7 @@ mod gui;
 mod progress;
 mod run;
 mod snapshot;
+mod tradeoff;
 
 pub use snapshot::encode_png;
 
@@ -56,6 +57,9 @@ enum Command {
     Snapshot(Box<snapshot::SnapshotArgs>),
     /// Reproduce the paper's measurements: ensembles, fits, charts (resumable, shardable)
     Figures(figures::FiguresArgs),
+    /// Chart speed against accuracy: mean-field theory, the event-driven engine over its
+    /// settings and a soft-disk integrator, against a converged reference
+    Tradeoff(tradeoff::TradeoffArgs),
     /// List the presets named after the paper's figures
     Presets,
 }
@@ -94,6 +98,7 @@ pub fn main() -> ExitCode {
             Command::Bench(a) => bench::bench(&a),
             Command::Snapshot(a) => snapshot::snapshot(&a),
             Command::Figures(a) => figures::figures(&a),
+            Command::Tradeoff(a) => tradeoff::tradeoff(&a),
             Command::Presets => {
                 print!("{}", args::preset_table());
                 Ok(())

@@ -4,4 +4,6 @@
 pub mod checkpoint;
 pub mod files;
 pub mod run;
+pub mod soft_run;
+pub mod tradeoff;
 pub mod trajectory;

@@ -6,3 +6,4 @@ pub mod ensemble;
 pub mod plan;
 pub mod plot;
 pub mod report;
+pub mod tradeoff_chart;

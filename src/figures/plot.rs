@@ -10,7 +10,7 @@ use crate::experiment::files;
 
 const FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 
-fn register_font() {
+pub(crate) fn register_font() {
     static ONCE: Once = Once::new();
     ONCE.call_once(|| {
         plotters::style::register_font("sans-serif", FontStyle::Normal, FONT)
@@ -202,6 +202,11 @@ pub fn draw(path: &Path, chart: &Chart<'_>, series: &[Series]) -> Result<(), Str
             .map_err(|e| e.to_string())?;
         root.present().map_err(|e| e.to_string())?;
     }
+    write_png(path, w, h, buffer)
+}
+
+/// Encodes an RGB buffer of `w × h` pixels as PNG and writes it atomically.
+pub(crate) fn write_png(path: &Path, w: u32, h: u32, buffer: Vec<u8>) -> Result<(), String> {
     let img = image::RgbImage::from_raw(w, h, buffer).ok_or("bad buffer")?;
     let mut png = Vec::new();
     image::DynamicImage::ImageRgb8(img)
