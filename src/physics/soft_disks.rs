@@ -167,6 +167,8 @@ pub struct SoftDisks {
     rng: Pcg64Mcg,
     tallies: SoftTallies,
     potential: f64,
+    /// Kinetic energy at the end of the last step, J.
+    kinetic: f64,
     runaway_limit: f64,
     cells_per_side: usize,
     cell_start: Vec<u32>,
@@ -210,6 +212,7 @@ impl SoftDisks {
             rng,
             tallies: SoftTallies::default(),
             potential: 0.0,
+            kinetic: 0.0,
             runaway_limit: f64::INFINITY,
             cells_per_side,
             cell_start: vec![0; cells_per_side * cells_per_side + 1],
@@ -218,6 +221,7 @@ impl SoftDisks {
         };
         s.compute_forces();
         s.touching_before = s.touching.clone();
+        s.kinetic = s.kinetic_energy();
         s
     }
 
@@ -311,7 +315,8 @@ impl SoftDisks {
         let inv_m = 1.0 / self.geometry.mass;
         let l = self.geometry.side;
         let sigma = 2.0 * self.geometry.radius;
-        let e_before = self.kinetic_energy();
+        // The kinetic energy after the previous step (and its kick, if any).
+        let e_before = self.kinetic;
         let mut max_v2 = 0.0f64;
         for ((p, v), f) in self.pos.iter_mut().zip(&mut self.vel).zip(&self.force) {
             v[0] += 0.5 * dt * f[0] * inv_m;
@@ -337,6 +342,7 @@ impl SoftDisks {
         self.steps_since_origin += 1;
         self.tallies.steps += 1;
         let e_after = self.kinetic_energy();
+        self.kinetic = e_after;
         self.tallies.energy_time += 0.5 * (e_before + e_after) * dt;
         if closest < PASS_THROUGH_DIAMETERS * sigma {
             return Err(SoftError::PassThrough {
@@ -360,10 +366,11 @@ impl SoftDisks {
             self.kick_buffer = buffer;
             self.tallies.injected += 0.5 * self.geometry.mass * gained;
             self.tallies.kicks += 1;
+            self.kinetic = self.kinetic_energy();
             // The dashpot of the next half step uses the kicked velocities.
             self.compute_forces();
         }
-        let t = self.temperature();
+        let t = self.kinetic / self.energy_unit();
         if !(t.is_finite() && t <= self.runaway_limit) {
             return Err(SoftError::Blowup {
                 time: self.time,
