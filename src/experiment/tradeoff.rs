@@ -30,7 +30,7 @@ use serde::Serialize;
 use crate::physics::params::Params;
 
 use super::run::{RunError, run};
-use super::soft_run::{SoftReport, SoftRunError, SoftSettings, run_soft};
+use super::soft_run::{SoftRunError, SoftSettings, run_soft};
 
 /// The two scenes of the comparison.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
@@ -247,21 +247,18 @@ fn independent(samples: usize, naive: f64, blocked: f64) -> f64 {
 }
 
 /// The soft-disk measurement of `p`.
-fn soft(p: &Params, s: SoftSettings) -> Result<(Measurement, SoftReport), SoftRunError> {
+fn soft(p: &Params, s: SoftSettings) -> Result<Measurement, SoftRunError> {
     let r = run_soft(p, s)?;
     let b = r.blocking.expect("the window holds samples");
-    Ok((
-        Measurement {
-            wall_s: r.wall_s,
-            sim_s: r.params.equilibration_time() + r.params.t_end,
-            window_s: r.params.t_end - r.window_start,
-            t_eq: b.mean,
-            t_eq_err: b.std_error,
-            independent_samples: independent(r.samples, b.naive_error, b.std_error),
-            kurtosis: r.vx.map_or(f64::NAN, |m| m.kurtosis),
-        },
-        r,
-    ))
+    Ok(Measurement {
+        wall_s: r.wall_s,
+        sim_s: r.params.equilibration_time() + r.params.t_end,
+        window_s: r.params.t_end - r.window_start,
+        t_eq: b.mean,
+        t_eq_err: b.std_error,
+        independent_samples: independent(r.samples, b.naive_error, b.std_error),
+        kurtosis: r.vx.map_or(f64::NAN, |m| m.kurtosis),
+    })
 }
 
 /// A setting to measure.
@@ -371,10 +368,7 @@ fn settings(scene: Scene, budget: Budget) -> Vec<Setting> {
         out.push(Setting::EventDriven {
             knob: "averaging",
             label: format!("averaging {} tau", format_g(window)),
-            params: Params {
-                seed: base.seed,
-                ..timed(&base, window)
-            },
+            params: timed(&base, window),
         });
     }
     let soft_base = timed(&base, budget.soft_window);
@@ -521,7 +515,7 @@ pub fn measure_scene(
                 progress(&format!("soft disks, {label}"));
                 let n = params.n;
                 match soft(&params, settings) {
-                    Ok((m, _)) => rows.push(row(
+                    Ok(m) => rows.push(row(
                         "soft-disk",
                         "stiffness",
                         label,

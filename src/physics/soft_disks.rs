@@ -173,6 +173,8 @@ pub struct SoftDisks {
     cells_per_side: usize,
     cell_start: Vec<u32>,
     cell_members: Vec<u32>,
+    /// Scratch: the next free slot of each cell while binning.
+    cell_fill: Vec<u32>,
     kick_buffer: Vec<[f64; 2]>,
 }
 
@@ -217,6 +219,7 @@ impl SoftDisks {
             cells_per_side,
             cell_start: vec![0; cells_per_side * cells_per_side + 1],
             cell_members: vec![0; n],
+            cell_fill: vec![0; cells_per_side * cells_per_side + 1],
             kick_buffer: Vec::with_capacity(n),
         };
         s.compute_forces();
@@ -399,11 +402,11 @@ impl SoftDisks {
         for c in 1..self.cell_start.len() {
             self.cell_start[c] += self.cell_start[c - 1];
         }
-        let mut fill = self.cell_start.clone();
+        self.cell_fill.copy_from_slice(&self.cell_start);
         for (i, p) in self.pos.iter().enumerate() {
             let c = cell_of(p);
-            self.cell_members[fill[c] as usize] = i as u32;
-            fill[c] += 1;
+            self.cell_members[self.cell_fill[c] as usize] = i as u32;
+            self.cell_fill[c] += 1;
         }
     }
 
