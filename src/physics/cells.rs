@@ -120,6 +120,18 @@ impl CellGrid {
         &self.slots[base + 1..base + 1 + count]
     }
 
+    /// The member count of cell `c` and all its `capacity` slots; the slots
+    /// past the count hold leftovers and must not be read as members. For
+    /// copying whole cells without a loop whose length varies.
+    #[inline]
+    pub fn slots(&self, c: usize) -> (usize, &[u32]) {
+        let base = c * (1 + self.capacity);
+        (
+            self.slots[base] as usize,
+            &self.slots[base + 1..base + 1 + self.capacity],
+        )
+    }
+
     /// Adds disk `i` to cell `c`. Panics if the cell is full, which only
     /// disks overlapping by more than 10% of a diameter can cause.
     #[inline]

@@ -651,19 +651,22 @@ impl Simulation {
         let me = self.disks[i];
         let mut best = (p.collision - self.time, p.partner, p.partner_events);
         let step = if p.forward { 1 } else { -1 };
-        if axis == 0 {
-            let (nx, sx) = self.cells.neighbour(cx, step);
-            for oy in -1..=1 {
-                let (ny, sy) = self.cells.neighbour(cy, oy);
-                self.scan(&me, self.cells.index(nx, ny), [sx, sy], &mut best);
-            }
-        } else {
-            let (ny, sy) = self.cells.neighbour(cy, step);
-            for ox in -1..=1 {
-                let (nx, sx) = self.cells.neighbour(cx, ox);
-                self.scan(&me, self.cells.index(nx, ny), [sx, sy], &mut best);
-            }
+        let mut candidates = Candidates::new();
+        let mut shifts = [[0.0; 2]; 3];
+        for (image, o) in (-1..=1).enumerate() {
+            let (c, shift) = if axis == 0 {
+                let (nx, sx) = self.cells.neighbour(cx, step);
+                let (ny, sy) = self.cells.neighbour(cy, o);
+                (self.cells.index(nx, ny), [sx, sy])
+            } else {
+                let (ny, sy) = self.cells.neighbour(cy, step);
+                let (nx, sx) = self.cells.neighbour(cx, o);
+                (self.cells.index(nx, ny), [sx, sy])
+            };
+            shifts[image] = shift;
+            candidates.add(&self.cells, c, image as u8);
         }
+        self.scan(&me, &candidates, &shifts, &mut best);
         self.store(i, &me, best);
     }
 
@@ -720,23 +723,37 @@ impl Simulation {
     fn predict(&mut self, i: usize) {
         let me = self.disks[i];
         let (cx, cy) = self.cells.coords(me.cell as usize);
-        let mut best = (f64::INFINITY, u32::MAX, 0);
+        let mut candidates = Candidates::new();
+        let mut shifts = [[0.0; 2]; 9];
+        let mut image = 0;
         for oy in -1..=1 {
             let (ny, sy) = self.cells.neighbour(cy, oy);
             for ox in -1..=1 {
                 let (nx, sx) = self.cells.neighbour(cx, ox);
-                self.scan(&me, self.cells.index(nx, ny), [sx, sy], &mut best);
+                shifts[image] = [sx, sy];
+                candidates.add(&self.cells, self.cells.index(nx, ny), image as u8);
+                image += 1;
             }
         }
+        let mut best = (f64::INFINITY, u32::MAX, 0);
+        self.scan(&me, &candidates, &shifts, &mut best);
         self.store(i, &me, best);
     }
 
     /// Earliest contact of disk `i` (state `me`, at the present) with the
-    /// disks of cell `c`, whose positions are shifted by `shift` (m).
+    /// `candidates`, whose positions are shifted by `shifts[image]` (m).
     #[inline(always)]
-    fn scan(&self, me: &Disk, c: usize, shift: [f64; 2], best: &mut (f64, u32, u32)) {
+    fn scan(
+        &self,
+        me: &Disk,
+        candidates: &Candidates,
+        shifts: &[[f64; 2]],
+        best: &mut (f64, u32, u32),
+    ) {
         let now = self.time;
-        for &k in self.cells.members(c) {
+        for m in 0..candidates.len {
+            let k = candidates.disk[m];
+            let shift = shifts[candidates.image[m] as usize];
             let o = &self.disks[k as usize];
             let dt = now - o.t;
             let dr = [
@@ -893,6 +910,48 @@ impl Simulation {
             });
         }
         Ok(())
+    }
+}
+
+/// Most candidates of a 3×3 neighbourhood: nine cells of at most nine
+/// slots ([`CellGrid::capacity`] is 4 or 9 for cells under 4/3 diameters).
+const MAX_CANDIDATES: usize = 81;
+
+/// The disks of up to nine cells gathered into one list, each with the
+/// index of its cell's periodic shift. Cells are copied whole, all their
+/// slots at once, and the length advanced by the member count: one loop of
+/// varying length per prediction instead of nine, whose exits the branch
+/// predictor cannot guess (measured with `granular-gas bench`, see
+/// docs/performance.md).
+struct Candidates {
+    disk: [u32; MAX_CANDIDATES],
+    image: [u8; MAX_CANDIDATES],
+    len: usize,
+}
+
+impl Candidates {
+    #[inline(always)]
+    fn new() -> Self {
+        Candidates {
+            disk: [0; MAX_CANDIDATES],
+            image: [0; MAX_CANDIDATES],
+            len: 0,
+        }
+    }
+
+    /// Appends the members of cell `c`, seen through periodic image `image`.
+    #[inline(always)]
+    fn add(&mut self, cells: &CellGrid, c: usize, image: u8) {
+        let (count, slots) = cells.slots(c);
+        let n = self.len;
+        if let Ok(four) = <&[u32; 4]>::try_from(slots) {
+            self.disk[n..n + 4].copy_from_slice(four);
+            self.image[n..n + 4].copy_from_slice(&[image; 4]);
+        } else {
+            self.disk[n..n + slots.len()].copy_from_slice(slots);
+            self.image[n..n + slots.len()].fill(image);
+        }
+        self.len = n + count;
     }
 }
 
