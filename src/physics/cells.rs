@@ -6,6 +6,9 @@
 //! from its position, so round-off in positions cannot make the list
 //! inconsistent with the event queue.
 
+/// Most cells per box side.
+pub const MAX_PER_SIDE: usize = u16::MAX as usize;
+
 /// Cells of the periodic box and the disks in each.
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct CellGrid {
@@ -27,7 +30,9 @@ impl CellGrid {
     /// position cannot hide a contact two cells away; the box must be at
     /// least three cells wide.
     pub fn new(side: f64, sigma: f64) -> Self {
-        let per_side = ((side / (sigma * (1.0 + 1e-9))).floor() as usize).max(1);
+        // At most 65535 cells per side: the engine keeps a disk's cell
+        // coordinates in 16 bits (cells may be wider than a diameter).
+        let per_side = ((side / (sigma * (1.0 + 1e-9))).floor() as usize).clamp(1, MAX_PER_SIDE);
         assert!(
             per_side >= 3,
             "box of {side} m holds fewer than 3 cells of {sigma} m"

@@ -22,7 +22,15 @@ pub fn contact_time(dr: [f64; 2], dv: [f64; 2], sigma2: f64) -> f64 {
     // Branch-free: the outcome of each test is unpredictable (half of all
     // neighbours recede), so select instead of branching.
     let t = c.max(0.0) / (d.max(0.0).sqrt() - b);
-    if b < 0.0 && d > 0.0 { t } else { f64::INFINITY }
+    select(b < 0.0 && d > 0.0, t, f64::INFINITY)
+}
+
+/// `if condition { a } else { b }` without a branch: the compiler otherwise
+/// likes to branch when `a` is expensive, and the branch predictor then
+/// guesses wrong half of the time.
+#[inline(always)]
+pub fn select(condition: bool, a: f64, b: f64) -> f64 {
+    std::hint::select_unpredictable(condition, a, b)
 }
 
 /// The result of one collision.

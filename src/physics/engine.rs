@@ -36,7 +36,7 @@ use rand_pcg::Pcg64Mcg;
 use thiserror::Error;
 
 use super::cells::CellGrid;
-use super::contact::{collide, contact_time};
+use super::contact::{collide, contact_time, select};
 use super::driving::Driving;
 use super::queue::EventQueue;
 use super::theory::MeanField;
@@ -46,9 +46,10 @@ const COLLAPSE_WINDOW: u64 = 100_000;
 /// A collision rate this many times the Enskog rate is taken as a collapse.
 const COLLAPSE_RATE_FACTOR: f64 = 1e6;
 
-/// One disk, as the engine stores it (48 bytes).
+/// One disk, as the engine stores it: one 64-byte cache line, so that
+/// reading a neighbour during a prediction touches one line, never two.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
-#[repr(C)]
+#[repr(C, align(64))]
 pub struct Disk {
     /// Position at time `t`, m.
     pub pos: [f64; 2],
@@ -56,11 +57,24 @@ pub struct Disk {
     pub vel: [f64; 2],
     /// Time at which `pos` is valid, s.
     pub t: f64,
+    /// Time of the disk's last collision, s (−∞: none yet); the TC model's
+    /// clock.
+    pub last_collision: f64,
     /// Number of velocity changes so far (wraps); predictions made with an
     /// older count are stale.
     pub events: u32,
-    /// Index of the cell holding the disk.
-    pub cell: u32,
+    /// Column of the cell holding the disk.
+    pub cx: u16,
+    /// Row of the cell holding the disk.
+    pub cy: u16,
+}
+
+impl Disk {
+    /// `(column, row)` of the disk's cell.
+    #[inline(always)]
+    fn cell(&self) -> (usize, usize) {
+        (self.cx as usize, self.cy as usize)
+    }
 }
 
 /// A disk's predicted next events.
@@ -199,8 +213,6 @@ pub struct Simulation {
     sigma2: f64,
     disks: Vec<Disk>,
     predictions: Vec<Prediction>,
-    /// TC model: time of each disk's last collision, s.
-    last_collision: Vec<f64>,
     cells: CellGrid,
     queue: EventQueue,
     restitution: f64,
@@ -221,6 +233,9 @@ pub struct Simulation {
     watch_events: u64,
     watch_start: f64,
     kick_buffer: Vec<[f64; 2]>,
+    /// Working space of the predictions (not part of the state).
+    #[serde(skip)]
+    scratch: Box<Scratch>,
 }
 
 impl Simulation {
@@ -254,14 +269,15 @@ impl Simulation {
                     p[1].rem_euclid(geometry.side),
                 ];
                 let (cx, cy) = cells.locate(pos[0], pos[1]);
-                let cell = cells.index(cx, cy);
-                cells.insert(cell, i as u32);
+                cells.insert(cells.index(cx, cy), i as u32);
                 Disk {
                     pos,
                     vel: *v,
                     t: 0.0,
+                    last_collision: f64::NEG_INFINITY,
                     events: 0,
-                    cell: cell as u32,
+                    cx: cx as u16,
+                    cy: cy as u16,
                 }
             })
             .collect();
@@ -273,7 +289,6 @@ impl Simulation {
             geometry,
             sigma2: sigma * sigma,
             predictions: vec![Prediction::NONE; n],
-            last_collision: vec![f64::NEG_INFINITY; n],
             cells,
             queue: EventQueue::default(),
             restitution: 1.0,
@@ -292,6 +307,7 @@ impl Simulation {
             watch_events: 0,
             watch_start: 0.0,
             kick_buffer: Vec::with_capacity(n),
+            scratch: Box::default(),
             disks,
         };
         sim.kinetic = sim.kinetic_energy();
@@ -365,9 +381,7 @@ impl Simulation {
         let now = self.time;
         for d in &mut self.disks {
             d.t = 0.0;
-        }
-        for s in &mut self.last_collision {
-            *s -= now;
+            d.last_collision -= now;
         }
         self.time = 0.0;
         self.energy_clock = 0.0;
@@ -487,7 +501,7 @@ impl Simulation {
         let l = self.geometry.side;
         let mut best = f64::INFINITY;
         for (i, d) in self.disks.iter().enumerate() {
-            let (cx, cy) = self.cells.coords(d.cell as usize);
+            let (cx, cy) = d.cell();
             for oy in -1..=1 {
                 let (ny, _) = self.cells.neighbour(cy, oy);
                 for ox in -1..=1 {
@@ -575,7 +589,7 @@ impl Simulation {
             }
         }
         let dv = [pi.vel[0] - pj.vel[0], pi.vel[1] - pj.vel[1]];
-        let tc = now - self.last_collision[i] < self.t_c || now - self.last_collision[j] < self.t_c;
+        let tc = now - pi.last_collision < self.t_c || now - pj.last_collision < self.t_c;
         let e = if tc { 1.0 } else { self.restitution };
         if tc && self.restitution < 1.0 {
             self.tallies.counts.tc_activations += 1;
@@ -586,15 +600,15 @@ impl Simulation {
             a.vel[0] += c.dv_i[0];
             a.vel[1] += c.dv_i[1];
             a.events = a.events.wrapping_add(1);
+            a.last_collision = now;
         }
         {
             let b = &mut self.disks[j];
             b.vel[0] -= c.dv_i[0];
             b.vel[1] -= c.dv_i[1];
             b.events = b.events.wrapping_add(1);
+            b.last_collision = now;
         }
-        self.last_collision[i] = now;
-        self.last_collision[j] = now;
         let m = self.geometry.mass;
         if c.normal_speed < 0.0 {
             let loss = 0.25 * m * (1.0 - e * e) * c.normal_speed * c.normal_speed;
@@ -618,8 +632,8 @@ impl Simulation {
         let k = self.cells.per_side();
         let l = self.geometry.side;
         let d = &mut self.disks[i];
-        let old = d.cell as usize;
-        let (mut cx, mut cy) = self.cells.coords(old);
+        let (ox, oy) = d.cell();
+        let (mut cx, mut cy) = (ox, oy);
         let axis = p.axis as usize;
         let c = if axis == 0 { &mut cx } else { &mut cy };
         if p.forward {
@@ -635,10 +649,10 @@ impl Simulation {
         } else {
             *c -= 1;
         }
-        let new = self.cells.index(cx, cy);
-        d.cell = new as u32;
-        self.cells.remove(old, i as u32);
-        self.cells.insert(new, i as u32);
+        d.cx = cx as u16;
+        d.cy = cy as u16;
+        self.cells.remove(self.cells.index(ox, oy), i as u32);
+        self.cells.insert(self.cells.index(cx, cy), i as u32);
         self.tallies.counts.cell_crossings += 1;
 
         let partner_valid =
@@ -649,10 +663,12 @@ impl Simulation {
         }
         // Same velocity: only the row or column that came into reach is new.
         let me = self.disks[i];
-        let mut best = (p.collision - self.time, p.partner, p.partner_events);
+        let best = (p.collision - self.time, p.partner, p.partner_events);
         let step = if p.forward { 1 } else { -1 };
-        let mut candidates = Candidates::new();
-        let mut shifts = [[0.0; 2]; 3];
+        // Nine shifts, of which three are used: leftover images index them.
+        let mut shifts = [[0.0; 2]; 9];
+        let scratch = &mut self.scratch;
+        scratch.clear();
         for (image, o) in (-1..=1).enumerate() {
             let (c, shift) = if axis == 0 {
                 let (nx, sx) = self.cells.neighbour(cx, step);
@@ -664,9 +680,9 @@ impl Simulation {
                 (self.cells.index(nx, ny), [sx, sy])
             };
             shifts[image] = shift;
-            candidates.add(&self.cells, c, image as u8);
+            scratch.add(&self.cells, c, image as u8);
         }
-        self.scan(&me, &candidates, &shifts, &mut best);
+        let best = scratch.earliest(&self.disks, &me, &shifts, self.time, self.sigma2, best);
         self.store(i, &me, best);
     }
 
@@ -722,55 +738,38 @@ impl Simulation {
     /// Full prediction for disk `i` (at the present) against its 3×3 cells.
     fn predict(&mut self, i: usize) {
         let me = self.disks[i];
-        let (cx, cy) = self.cells.coords(me.cell as usize);
-        let mut candidates = Candidates::new();
+        let (cx, cy) = me.cell();
+        let k = self.cells.per_side();
+        let l = self.geometry.side;
+        // Columns and rows of the 3×3 block, with their periodic shifts.
+        let cols = [
+            if cx == 0 { (k - 1, -l) } else { (cx - 1, 0.0) },
+            (cx, 0.0),
+            if cx + 1 == k { (0, l) } else { (cx + 1, 0.0) },
+        ];
+        let rows = [
+            if cy == 0 { (k - 1, -l) } else { (cy - 1, 0.0) },
+            (cy, 0.0),
+            if cy + 1 == k { (0, l) } else { (cy + 1, 0.0) },
+        ];
+        let scratch = &mut self.scratch;
+        scratch.clear();
         let mut shifts = [[0.0; 2]; 9];
         let mut image = 0;
-        for oy in -1..=1 {
-            let (ny, sy) = self.cells.neighbour(cy, oy);
-            for ox in -1..=1 {
-                let (nx, sx) = self.cells.neighbour(cx, ox);
+        for (ny, sy) in rows {
+            for (nx, sx) in cols {
                 shifts[image] = [sx, sy];
-                candidates.add(&self.cells, self.cells.index(nx, ny), image as u8);
+                scratch.add(&self.cells, self.cells.index(nx, ny), image as u8);
                 image += 1;
             }
         }
-        let mut best = (f64::INFINITY, u32::MAX, 0);
-        self.scan(&me, &candidates, &shifts, &mut best);
+        let none = (f64::INFINITY, u32::MAX, 0);
+        let best = scratch.earliest(&self.disks, &me, &shifts, self.time, self.sigma2, none);
         self.store(i, &me, best);
     }
 
-    /// Earliest contact of disk `i` (state `me`, at the present) with the
-    /// `candidates`, whose positions are shifted by `shifts[image]` (m).
-    #[inline(always)]
-    fn scan(
-        &self,
-        me: &Disk,
-        candidates: &Candidates,
-        shifts: &[[f64; 2]],
-        best: &mut (f64, u32, u32),
-    ) {
-        let now = self.time;
-        for m in 0..candidates.len {
-            let k = candidates.disk[m];
-            let shift = shifts[candidates.image[m] as usize];
-            let o = &self.disks[k as usize];
-            let dt = now - o.t;
-            let dr = [
-                o.pos[0] + o.vel[0] * dt + shift[0] - me.pos[0],
-                o.pos[1] + o.vel[1] * dt + shift[1] - me.pos[1],
-            ];
-            let dv = [o.vel[0] - me.vel[0], o.vel[1] - me.vel[1]];
-            let t = contact_time(dr, dv, self.sigma2);
-            // Disk i itself has dr = dv = 0 and so t = ∞: no test needed.
-            if t < best.0 {
-                *best = (t, k, o.events);
-            }
-        }
-    }
-
-    /// Stores disk `i`'s best collision `(delay, partner)` and its next
-    /// crossing, and updates the queue.
+    /// Stores disk `i`'s best collision `(delay, partner, partner's event
+    /// count)` and its next crossing, and updates the queue.
     #[inline]
     fn store(&mut self, i: usize, me: &Disk, best: (f64, u32, u32)) {
         let now = self.time;
@@ -800,24 +799,19 @@ impl Simulation {
     /// at the present.
     #[inline]
     fn next_crossing(&self, d: &Disk) -> (f64, u8, bool) {
-        let (cx, cy) = self.cells.coords(d.cell as usize);
+        let (cx, cy) = d.cell();
+        // Branch-free: the signs of the velocity are unpredictable.
         let along = |c: usize, x: f64, v: f64| -> (f64, bool) {
             let (lo, hi) = self.cells.bounds(c);
-            if v > 0.0 {
-                (((hi - x) / v).max(0.0), true)
-            } else if v < 0.0 {
-                (((lo - x) / v).max(0.0), false)
-            } else {
-                (f64::INFINITY, true)
-            }
+            let forward = v > 0.0;
+            let wall = if forward { hi } else { lo };
+            let t = ((wall - x) / v).max(0.0);
+            (if v != 0.0 { t } else { f64::INFINITY }, forward)
         };
         let (tx, fx) = along(cx, d.pos[0], d.vel[0]);
         let (ty, fy) = along(cy, d.pos[1], d.vel[1]);
-        if tx <= ty {
-            (self.time + tx, 0, fx)
-        } else {
-            (self.time + ty, 1, fy)
-        }
+        let axis = (ty < tx) as u8;
+        (self.time + tx.min(ty), axis, [fx, fy][axis as usize])
     }
 
     /// Predictions for all disks (all at the present), each pair computed
@@ -860,7 +854,7 @@ impl Simulation {
             }
         }
         let keys: Vec<f64> = self.predictions.iter().map(Prediction::key).collect();
-        self.queue = EventQueue::build(&keys);
+        self.queue.rebuild(&keys, now);
     }
 
     // ----- bookkeeping and watchdogs ----------------------------------------
@@ -916,27 +910,39 @@ impl Simulation {
 /// Most candidates of a 3×3 neighbourhood: nine cells of at most nine
 /// slots ([`CellGrid::capacity`] is 4 or 9 for cells under 4/3 diameters).
 const MAX_CANDIDATES: usize = 81;
+/// Candidate arrays are this long: whole cells are copied past the last
+/// candidate.
+const SCRATCH_LEN: usize = MAX_CANDIDATES + 9;
 
-/// The disks of up to nine cells gathered into one list, each with the
-/// index of its cell's periodic shift. Cells are copied whole, all their
-/// slots at once, and the length advanced by the member count: one loop of
+/// Working space of one prediction, kept by the simulation so that it is
+/// never cleared or allocated in the event loop.
+///
+/// The disks of up to nine cells are gathered into one list, each with the
+/// index of its cell's periodic shift; cells are copied whole, all their
+/// slots at once, and the length advanced by the member count (one loop of
 /// varying length per prediction instead of nine, whose exits the branch
-/// predictor cannot guess (measured with `granular-gas bench`, see
-/// docs/performance.md).
-struct Candidates {
-    disk: [u32; MAX_CANDIDATES],
-    image: [u8; MAX_CANDIDATES],
+/// predictor cannot guess).
+#[derive(Clone, Debug)]
+struct Scratch {
+    disk: [u32; SCRATCH_LEN],
+    image: [u8; SCRATCH_LEN],
     len: usize,
 }
 
-impl Candidates {
-    #[inline(always)]
-    fn new() -> Self {
-        Candidates {
-            disk: [0; MAX_CANDIDATES],
-            image: [0; MAX_CANDIDATES],
+impl Default for Scratch {
+    fn default() -> Self {
+        Scratch {
+            disk: [0; SCRATCH_LEN],
+            image: [0; SCRATCH_LEN],
             len: 0,
         }
+    }
+}
+
+impl Scratch {
+    #[inline(always)]
+    fn clear(&mut self) {
+        self.len = 0;
     }
 
     /// Appends the members of cell `c`, seen through periodic image `image`.
@@ -952,6 +958,46 @@ impl Candidates {
             self.image[n..n + slots.len()].fill(image);
         }
         self.len = n + count;
+    }
+
+    /// The earliest contact of disk `me` (at the present `now`) with the
+    /// gathered candidates, whose positions are shifted by `shifts[image]`
+    /// (m), if earlier than `best`: `(delay, partner, partner's events)`.
+    /// Ties go to the candidate gathered first. The disk itself, if among
+    /// the candidates, has `dr = dv = 0` and so never contacts.
+    ///
+    /// The running minimum is kept by selects, not branches: whether a
+    /// candidate beats it is a coin toss for the branch predictor.
+    #[inline(always)]
+    fn earliest(
+        &self,
+        disks: &[Disk],
+        me: &Disk,
+        shifts: &[[f64; 2]; 9],
+        now: f64,
+        sigma2: f64,
+        best: (f64, u32, u32),
+    ) -> (f64, u32, u32) {
+        let (mut t, mut partner) = (best.0, u32::MAX);
+        for (&k, &image) in self.disk[..self.len].iter().zip(&self.image) {
+            let o = &disks[k as usize];
+            let shift = shifts[image as usize];
+            let dt = now - o.t;
+            let dr = [
+                o.pos[0] + o.vel[0] * dt + shift[0] - me.pos[0],
+                o.pos[1] + o.vel[1] * dt + shift[1] - me.pos[1],
+            ];
+            let dv = [o.vel[0] - me.vel[0], o.vel[1] - me.vel[1]];
+            let tk = contact_time(dr, dv, sigma2);
+            let better = tk < t;
+            t = select(better, tk, t);
+            partner = std::hint::select_unpredictable(better, k, partner);
+        }
+        if partner == u32::MAX {
+            best
+        } else {
+            (t, partner, disks[partner as usize].events)
+        }
     }
 }
 

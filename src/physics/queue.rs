@@ -1,138 +1,313 @@
-//! The event queue: an indexed 4-ary min-heap with exactly one entry per
-//! disk, keyed by the time of that disk's next event.
+//! The event queue: each disk's next event time, earliest first, in a
+//! calendar of buckets with O(1) cost per update (after G. Paul, J. Comput.
+//! Phys. 221, 615 (2007)).
 //!
-//! One entry per disk (rather than one per predicted event) keeps the heap
-//! at N entries however many predictions are made; a prediction that became
-//! stale is recognised when it reaches the top by its partner's event count
-//! (see `engine`), and costs nothing before that.
+//! Time is cut into a *year* of `B` buckets of equal width, each a doubly
+//! linked list threaded through one node per disk. An update unlinks the
+//! disk's node from its bucket and links it at the head of the bucket its
+//! new time falls in, or of the *far* list beyond the year: nothing is
+//! searched or moved. Each list starts at a head node of its own and ends
+//! at a shared dummy node, so that linking and unlinking need no branches
+//! (whose outcomes, list ends or not, the processor cannot predict). The earliest event is found by scanning the current
+//! bucket, which holds about [`PER_BUCKET`] events. When the year is used up,
+//! the far list is spread over a new year whose bucket width is re-tuned to
+//! the measured event rate, so the buckets stay that full whether the gas is
+//! hot, cold or cooling (Haff's law) and after the rate jumps (kicks).
 //!
-//! Four children per node rather than two: after an event the disk's new
-//! key is usually far in the future and sinks to the bottom, and a 4-ary
-//! heap halves the levels it passes while its four children share one or
-//! two cache lines (measured with `granular-gas bench`: 8% fewer ns per
-//! collision at N = 11025 and 16% at N = 1089 than the binary heap; a
-//! calendar queue was no faster, see docs/performance.md).
+//! Why not a heap: after an event a disk's new time is usually far in the
+//! future, and a heap of N disks moves it through log N levels, each a
+//! dependent load; the 4-ary heap this replaced spent about 240 instructions
+//! per update, a quarter of the engine's instructions at N = 11025 (see
+//! docs/performance.md).
+//!
+//! **Exact order.** A time's bucket is `floor((t - base) / width)`, computed
+//! in floating point by one subtraction and one multiplication by a positive
+//! constant, both monotone: a later time never lands in an earlier bucket,
+//! so the minimum of the current bucket is the earliest time of the whole
+//! queue, not only up to round-off. Times that map to the current bucket or
+//! before go into the current bucket. `base` and `width` change only between
+//! years, when every bucket is empty. Ties go to the disk linked last;
+//! the same updates give the same order.
 
-/// Children per heap node.
-const ARITY: usize = 4;
+/// Target number of events per bucket.
+const PER_BUCKET: f64 = 2.0;
+/// Buckets per disk (rounded up to a power of two).
+const BUCKETS_PER_DISK: usize = 2;
+/// `prev` of a disk without event (time ∞), in no list.
+const UNQUEUED: u32 = u32::MAX;
 
-/// Min-heap of `(time, disk)` with O(log N) `update` of any disk's key.
-#[derive(Clone, Debug, Default, serde::Serialize, serde::Deserialize)]
+/// A disk's place in the queue, or a list's head or end (16 bytes).
+#[derive(Clone, Copy, Debug, serde::Serialize, serde::Deserialize)]
+struct Node {
+    /// Event time, s (disks only).
+    time: f64,
+    /// Previous node in the list (a head node for the first), or
+    /// [`UNQUEUED`].
+    prev: u32,
+    /// Next node in the list (the end node after the last).
+    next: u32,
+}
+
+/// Each disk's next event time, earliest first.
+#[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct EventQueue {
-    /// Heap-ordered `(time, disk)` pairs.
-    heap: Vec<(f64, u32)>,
-    /// `slot[disk]` is the disk's position in `heap`.
-    slot: Vec<u32>,
+    /// Disks' nodes `0..n`, then the head nodes of the `B` buckets, the head
+    /// node of the far list, and the end node that every list ends at.
+    nodes: Vec<Node>,
+    /// Disks.
+    n: usize,
+    /// Buckets per year, `B`.
+    buckets: usize,
+    /// Start of the current year, s.
+    base: f64,
+    /// Bucket width, s.
+    width: f64,
+    /// `1 / width`, s⁻¹.
+    inv_width: f64,
+    /// The bucket being drained.
+    current: usize,
+    /// Disks in the buckets (not the far list).
+    in_buckets: usize,
+    /// Queries this year: the events taken from it.
+    year_events: u64,
+    /// Nothing is queued: the next update starts a new year at its time.
+    exhausted: bool,
+}
+
+impl Default for EventQueue {
+    fn default() -> Self {
+        EventQueue::build(&[], 0.0)
+    }
 }
 
 impl EventQueue {
-    /// A queue holding disk `i` with key `times[i]`, built in O(N).
-    pub fn build(times: &[f64]) -> Self {
+    /// A queue holding disk `i` with key `times[i]` (s, none earlier than
+    /// `now`; ∞ for a disk without event), in O(N).
+    pub fn build(times: &[f64], now: f64) -> Self {
         let mut q = EventQueue {
-            heap: times
-                .iter()
-                .enumerate()
-                .map(|(i, &t)| (t, i as u32))
-                .collect(),
-            slot: (0..times.len() as u32).collect(),
+            nodes: Vec::new(),
+            n: 0,
+            buckets: 0,
+            base: now,
+            width: 1.0,
+            inv_width: 1.0,
+            current: 0,
+            in_buckets: 0,
+            year_events: 0,
+            exhausted: false,
         };
-        if q.heap.len() > 1 {
-            for p in (0..=(q.heap.len() - 2) / ARITY).rev() {
-                q.sift_down(p);
+        q.rebuild(times, now);
+        q
+    }
+
+    /// Empties the queue and fills it with `times` as [`EventQueue::build`]
+    /// does, reusing its memory.
+    pub fn rebuild(&mut self, times: &[f64], now: f64) {
+        self.n = times.len();
+        self.buckets = (BUCKETS_PER_DISK * self.n).max(1).next_power_of_two();
+        let end = self.end();
+        self.nodes.clear();
+        self.nodes.resize(
+            self.n + self.buckets + 2,
+            Node {
+                time: f64::INFINITY,
+                prev: UNQUEUED,
+                next: end,
+            },
+        );
+        self.in_buckets = 0;
+        // Event rate ≈ Σ 1 / (mean wait of a disk) ≈ count / mean residual.
+        let (mut count, mut sum) = (0usize, 0.0);
+        for &t in times {
+            if t.is_finite() {
+                count += 1;
+                sum += t - now;
             }
         }
-        q
+        let width = if count > 0 && sum > 0.0 {
+            PER_BUCKET * sum / (count as f64 * count as f64)
+        } else {
+            1.0
+        };
+        self.start_year(now, width);
+        for (i, &t) in times.iter().enumerate() {
+            self.link(i as u32, t);
+        }
+        self.exhausted = self.in_buckets == 0 && self.nodes[self.far_head()].next == end;
     }
 
     /// Number of disks in the queue.
     pub fn len(&self) -> usize {
-        self.heap.len()
+        self.n
     }
 
-    /// Whether the queue is empty.
+    /// Whether the queue holds no disks.
     pub fn is_empty(&self) -> bool {
-        self.heap.is_empty()
+        self.n == 0
     }
 
-    /// The earliest `(time, disk)`, or `(∞, 0)` for an empty queue.
+    /// Head node of bucket `b`.
+    #[inline(always)]
+    fn head(&self, b: usize) -> usize {
+        self.n + b
+    }
+
+    /// Head node of the far list.
+    #[inline(always)]
+    fn far_head(&self) -> usize {
+        self.n + self.buckets
+    }
+
+    /// The node every list ends at.
+    #[inline(always)]
+    fn end(&self) -> u32 {
+        (self.n + self.buckets + 1) as u32
+    }
+
+    /// The earliest `(time, disk)`, or `(∞, 0)` when no disk has an event.
     #[inline]
-    pub fn peek(&self) -> (f64, usize) {
-        match self.heap.first() {
-            Some(&(t, i)) => (t, i as usize),
-            None => (f64::INFINITY, 0),
+    pub fn peek(&mut self) -> (f64, usize) {
+        self.year_events += 1;
+        let end = self.end();
+        loop {
+            let mut k = self.nodes[self.head(self.current)].next;
+            if k != end {
+                // The minimum of the current bucket; the first one met wins ties.
+                let mut best = (self.nodes[k as usize].time, k);
+                k = self.nodes[k as usize].next;
+                while k != end {
+                    let n = &self.nodes[k as usize];
+                    if n.time < best.0 {
+                        best = (n.time, k);
+                    }
+                    k = n.next;
+                }
+                return (best.0, best.1 as usize);
+            }
+            if self.in_buckets > 0 {
+                self.current += 1;
+                debug_assert!(self.current < self.buckets);
+            } else if !self.new_year() {
+                return (f64::INFINITY, 0);
+            }
         }
     }
 
-    /// The key of disk `i`.
-    pub fn key(&self, i: usize) -> f64 {
-        self.heap[self.slot[i] as usize].0
-    }
-
-    /// Sets the key of disk `i` to `t`.
+    /// Sets the time of disk `i`'s next event to `t` (s, not before the last
+    /// time peeked; ∞: none).
     #[inline]
     pub fn update(&mut self, i: usize, t: f64) {
         debug_assert!(!t.is_nan(), "NaN event time for disk {i}");
-        let p = self.slot[i] as usize;
-        let old = self.heap[p].0;
-        self.heap[p].0 = t;
-        if t < old {
-            self.sift_up(p);
-        } else {
-            self.sift_down(p);
+        self.unlink(i as u32);
+        if self.exhausted && t < f64::INFINITY {
+            self.start_year(t, self.width);
         }
+        self.link(i as u32, t);
     }
 
-    #[inline]
-    fn sift_up(&mut self, mut p: usize) {
-        let item = self.heap[p];
-        while p > 0 {
-            let parent = (p - 1) / ARITY;
-            let up = self.heap[parent];
-            if up.0 <= item.0 {
-                break;
-            }
-            self.heap[p] = up;
-            self.slot[up.1 as usize] = p as u32;
-            p = parent;
-        }
-        self.heap[p] = item;
-        self.slot[item.1 as usize] = p as u32;
+    /// Whether time `t` belongs to the far list in the current year.
+    #[inline(always)]
+    fn is_far(&self, t: f64) -> bool {
+        (t - self.base) * self.inv_width >= self.buckets as f64
     }
 
+    /// Takes disk `i`'s node out of its list.
     #[inline]
-    fn sift_down(&mut self, mut p: usize) {
-        let n = self.heap.len();
-        let item = self.heap[p];
-        loop {
-            let first = ARITY * p + 1;
-            if first >= n {
-                break;
-            }
-            let child = if first + ARITY <= n {
-                // All four children exist: a branch-free tournament.
-                let h = &self.heap[first..first + ARITY];
-                let a = if h[1].0 < h[0].0 { 1 } else { 0 };
-                let b = if h[3].0 < h[2].0 { 3 } else { 2 };
-                first + if h[b].0 < h[a].0 { b } else { a }
-            } else {
-                let mut c = first;
-                for k in first + 1..n {
-                    if self.heap[k].0 < self.heap[c].0 {
-                        c = k;
-                    }
-                }
-                c
+    fn unlink(&mut self, i: u32) {
+        let n = self.nodes[i as usize];
+        if n.prev == UNQUEUED {
+            return;
+        }
+        self.nodes[n.prev as usize].next = n.next;
+        self.nodes[n.next as usize].prev = n.prev;
+        self.in_buckets -= !self.is_far(n.time) as usize;
+        self.nodes[i as usize].prev = UNQUEUED;
+    }
+
+    /// Puts disk `i`'s node (in no list) at the head of the list for time `t`.
+    #[inline]
+    fn link(&mut self, i: u32, t: f64) {
+        if t == f64::INFINITY {
+            self.nodes[i as usize] = Node {
+                time: t,
+                prev: UNQUEUED,
+                next: self.end(),
             };
-            let down = self.heap[child];
-            if item.0 <= down.0 {
-                break;
-            }
-            self.heap[p] = down;
-            self.slot[down.1 as usize] = p as u32;
-            p = child;
+            return;
         }
-        self.heap[p] = item;
-        self.slot[item.1 as usize] = p as u32;
+        // The same monotone map as `is_far`: the current bucket takes
+        // everything up to its end, the far list everything past the year.
+        let x = (t - self.base) * self.inv_width;
+        let bucket = if x < (self.current + 1) as f64 {
+            self.current
+        } else {
+            (x as usize).min(self.buckets)
+        };
+        let far = bucket == self.buckets;
+        let head = if far {
+            self.far_head()
+        } else {
+            self.head(bucket)
+        };
+        let next = self.nodes[head].next;
+        self.nodes[head].next = i;
+        self.nodes[next as usize].prev = i;
+        self.nodes[i as usize] = Node {
+            time: t,
+            prev: head as u32,
+            next,
+        };
+        self.in_buckets += !far as usize;
+    }
+
+    /// Spreads the far list over a new year; false if it is empty.
+    fn new_year(&mut self) -> bool {
+        let end = self.end();
+        let far_head = self.far_head();
+        let mut k = self.nodes[far_head].next;
+        if k == end {
+            self.exhausted = true;
+            return false;
+        }
+        let mut start = f64::INFINITY;
+        while k != end {
+            let n = &self.nodes[k as usize];
+            start = start.min(n.time);
+            k = n.next;
+        }
+        // The year just ended spanned B widths and gave `year_events`
+        // events: re-tune the width to that rate, by at most 8× per year.
+        let span = self.buckets as f64 * self.width;
+        let ideal = if self.year_events > 0 {
+            PER_BUCKET * span / self.year_events as f64
+        } else {
+            f64::INFINITY
+        };
+        self.start_year(start, ideal.clamp(self.width / 8.0, self.width * 8.0));
+        let mut k = std::mem::replace(&mut self.nodes[far_head].next, end);
+        while k != end {
+            let next = self.nodes[k as usize].next;
+            let t = self.nodes[k as usize].time;
+            self.link(k, t);
+            k = next;
+        }
+        true
+    }
+
+    /// Starts an empty year at `base` (s) with buckets `width` wide (s).
+    fn start_year(&mut self, base: f64, width: f64) {
+        debug_assert!(self.in_buckets == 0);
+        let width = if width.is_finite() && width > 0.0 {
+            width
+        } else {
+            1.0
+        };
+        self.base = base;
+        self.width = width;
+        self.inv_width = 1.0 / width;
+        self.current = 0;
+        self.year_events = 0;
+        self.exhausted = false;
     }
 }
 
@@ -141,34 +316,81 @@ mod tests {
     use super::*;
     use rand::{RngExt, SeedableRng};
 
+    /// Pops in exact order under random updates, over rates that change by
+    /// orders of magnitude (re-tuned widths, far lists, empty years).
     #[test]
     fn pops_in_order_under_random_updates() {
         let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(7);
         let n = 500;
         let mut keys: Vec<f64> = (0..n).map(|_| rng.random::<f64>()).collect();
-        let mut q = EventQueue::build(&keys);
-        for _ in 0..20_000 {
+        let mut q = EventQueue::build(&keys, 0.0);
+        let mut now = 0.0;
+        let mut years = 0;
+        let mut last_base = q.base;
+        for step in 0..200_000 {
+            // the scale of waiting times drifts over six decades and back
+            let scale = 10f64.powf(3.0 * ((step as f64) * 1e-4).sin());
             let (t, i) = q.peek();
             let min = keys.iter().cloned().fold(f64::INFINITY, f64::min);
-            assert_eq!(t, min);
+            assert_eq!(t, min, "step {step}");
             assert_eq!(keys[i], t);
-            // move the top and one random disk
-            let j = rng.random_range(0..n);
-            keys[i] = t + rng.random::<f64>();
+            assert!(t >= now);
+            now = t;
+            if q.base != last_base {
+                years += 1;
+                last_base = q.base;
+            }
+            // move the top and one random disk, sometimes to no event
+            keys[i] = now + scale * rng.random::<f64>().powi(3);
             q.update(i, keys[i]);
-            keys[j] = rng.random::<f64>() * 2.0;
+            let j = rng.random_range(0..n);
+            keys[j] = if rng.random::<f64>() < 0.01 {
+                f64::INFINITY
+            } else {
+                now + scale * 2.0 * rng.random::<f64>()
+            };
             q.update(j, keys[j]);
-            assert_eq!(q.key(j), keys[j]);
         }
+        assert!(years > 20, "only {years} years: the far list went untested");
     }
 
     #[test]
-    fn infinite_keys_sink() {
-        let mut q = EventQueue::build(&[f64::INFINITY, 1.0, f64::INFINITY]);
+    fn infinite_keys_never_pop() {
+        let mut q = EventQueue::build(&[f64::INFINITY, 1.0, f64::INFINITY], 0.0);
         assert_eq!(q.peek(), (1.0, 1));
         q.update(1, f64::INFINITY);
         assert!(q.peek().0.is_infinite());
-        q.update(2, 0.5);
-        assert_eq!(q.peek(), (0.5, 2));
+        // an exhausted queue starts afresh at the next update
+        q.update(2, 1.5);
+        assert_eq!(q.peek(), (1.5, 2));
+        q.update(0, 1.5);
+        q.update(2, 7.0);
+        assert_eq!(q.peek(), (1.5, 0));
+        let mut empty = EventQueue::build(&[f64::INFINITY; 4], 0.0);
+        assert!(empty.peek().0.is_infinite());
+        empty.update(3, 1e9);
+        assert_eq!(empty.peek(), (1e9, 3));
+    }
+
+    #[test]
+    fn equal_times_and_repeated_updates() {
+        let mut q = EventQueue::build(&[2.0, 2.0, 2.0], 0.0);
+        let mut seen = Vec::new();
+        for _ in 0..3 {
+            let (t, i) = q.peek();
+            assert_eq!(t, 2.0);
+            seen.push(i);
+            q.update(i, 3.0);
+        }
+        seen.sort();
+        assert_eq!(seen, [0, 1, 2]);
+        q.update(0, 3.5);
+        q.update(0, 3.0);
+        let (t, i) = q.peek();
+        assert_eq!(t, 3.0);
+        q.update(i, 10.0);
+        let (t2, i2) = q.peek();
+        assert_eq!(t2, 3.0);
+        assert_ne!(i2, i);
     }
 }
