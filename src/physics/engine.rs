@@ -534,7 +534,13 @@ impl Simulation {
             return Err(EngineError::UnstableDriving { delta: d.delta });
         }
         loop {
-            let (t_event, i) = self.queue.peek();
+            let (disks, predictions) = (self.disks.as_ptr(), &self.predictions);
+            let (t_event, i) = self.queue.peek_with(|k| {
+                prefetch(disks.wrapping_add(k));
+                // In the cache from an earlier call, most of the time.
+                let partner = predictions[k].partner as usize;
+                prefetch(disks.wrapping_add(partner));
+            });
             if self.next_kick < t_event {
                 if self.next_kick > t_stop {
                     break;
@@ -905,6 +911,20 @@ impl Simulation {
         }
         Ok(())
     }
+}
+
+/// Asks the processor to bring the line holding `*p` into its caches: a
+/// hint that reads nothing and never faults (no effect off x86-64).
+#[inline(always)]
+fn prefetch<T>(p: *const T) {
+    // SAFETY: a prefetch reads no memory and cannot fault, whatever the
+    // address; SSE is part of every x86-64 processor.
+    #[cfg(target_arch = "x86_64")]
+    unsafe {
+        core::arch::x86_64::_mm_prefetch::<{ core::arch::x86_64::_MM_HINT_T0 }>(p.cast())
+    };
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = p;
 }
 
 /// Most candidates of a 3×3 neighbourhood: nine cells of at most nine

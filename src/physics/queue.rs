@@ -167,15 +167,30 @@ impl EventQueue {
     /// The earliest `(time, disk)`, or `(∞, 0)` when no disk has an event.
     #[inline]
     pub fn peek(&mut self) -> (f64, usize) {
+        self.peek_with(|_| {})
+    }
+
+    /// [`EventQueue::peek`], calling `touch(disk)` for the other disks of
+    /// the current bucket and the first of the next, whose events come
+    /// soon (to prefetch their data).
+    #[inline]
+    pub fn peek_with(&mut self, mut touch: impl FnMut(usize)) -> (f64, usize) {
         self.year_events += 1;
         let end = self.end();
         loop {
             let mut k = self.nodes[self.head(self.current)].next;
             if k != end {
+                if self.current + 1 < self.buckets {
+                    let after = self.nodes[self.head(self.current + 1)].next;
+                    if after != end {
+                        touch(after as usize);
+                    }
+                }
                 // The minimum of the current bucket; the first one met wins ties.
                 let mut best = (self.nodes[k as usize].time, k);
                 k = self.nodes[k as usize].next;
                 while k != end {
+                    touch(k as usize);
                     let n = &self.nodes[k as usize];
                     if n.time < best.0 {
                         best = (n.time, k);
