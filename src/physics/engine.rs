@@ -17,6 +17,10 @@
 //!   change.
 //! - **Kicks** bring every disk to the present, change all velocities, and
 //!   predict everything again with a half stencil (each pair once).
+//! - **Memory**: a disk is one 64-byte cache line; the loop prefetches the
+//!   disks whose events come next, and their partners; coin-toss decisions
+//!   (which candidate is earliest, which wall comes first) are selects,
+//!   not branches (docs/performance.md has the measurements).
 //!
 //! Why no collision is missed: a disk's prediction is the minimum over all
 //! disks within reach of its cell neighbourhood, valid until either partner

@@ -7,18 +7,19 @@
 //! disk's node from its bucket and links it at the head of the bucket its
 //! new time falls in, or of the *far* list beyond the year: nothing is
 //! searched or moved. Each list starts at a head node of its own and ends
-//! at a shared dummy node, so that linking and unlinking need no branches
-//! (whose outcomes, list ends or not, the processor cannot predict). The earliest event is found by scanning the current
-//! bucket, which holds about [`PER_BUCKET`] events. When the year is used up,
+//! at a shared end node, so that linking and unlinking need no branches
+//! (whose outcomes, list end or not, the processor cannot predict). The
+//! earliest event is found by scanning the current bucket, which holds
+//! about [`PER_BUCKET`] events. When the year is used up,
 //! the far list is spread over a new year whose bucket width is re-tuned to
 //! the measured event rate, so the buckets stay that full whether the gas is
 //! hot, cold or cooling (Haff's law) and after the rate jumps (kicks).
 //!
 //! Why not a heap: after an event a disk's new time is usually far in the
 //! future, and a heap of N disks moves it through log N levels, each a
-//! dependent load; the 4-ary heap this replaced spent about 240 instructions
-//! per update, a quarter of the engine's instructions at N = 11025 (see
-//! docs/performance.md).
+//! dependent load; the 4-ary heap this replaced spent some 250 instructions
+//! per update, a quarter of the engine's instructions at N = 11025, and the
+//! engine is 17% faster per collision without it (docs/performance.md).
 //!
 //! **Exact order.** A time's bucket is `floor((t - base) / width)`, computed
 //! in floating point by one subtraction and one multiplication by a positive
