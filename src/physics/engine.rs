@@ -263,6 +263,15 @@ impl Simulation {
         assert!(n >= 2, "need at least two disks");
         let sigma = 2.0 * geometry.radius;
         let mut cells = CellGrid::new(geometry.side, sigma);
+        // Only a box over 65535 diameters wide has wider cells, and its grid
+        // of 4 × 10⁹ cells does not fit in memory anyway.
+        assert!(
+            9 * cells.capacity() <= MAX_CANDIDATES,
+            "cells of {} m hold up to {} disks, more than the {MAX_CANDIDATES} candidates of a \
+             prediction allow",
+            cells.cell_side(),
+            cells.capacity()
+        );
         let disks: Vec<Disk> = positions
             .iter()
             .zip(velocities)
