@@ -550,8 +550,14 @@ impl Simulation {
             let (disks, predictions) = (self.disks.as_ptr(), &self.predictions);
             let (t_event, i) = self.queue.peek_with(|k| {
                 prefetch(disks.wrapping_add(k));
-                // In the cache from an earlier call, most of the time.
-                let partner = predictions[k].partner as usize;
+                // In the cache from an earlier call, most of the time; a
+                // prediction without partner (u32::MAX) prefetches `k` again.
+                let partner = predictions[k].partner;
+                let partner = if partner == u32::MAX {
+                    k
+                } else {
+                    partner as usize
+                };
                 prefetch(disks.wrapping_add(partner));
             });
             if self.next_kick < t_event {
@@ -684,7 +690,7 @@ impl Simulation {
         let me = self.disks[i];
         let best = (p.collision - self.time, p.partner, p.partner_events);
         let step = if p.forward { 1 } else { -1 };
-        // Nine shifts, of which three are used: leftover images index them.
+        // Three of the nine shifts are used.
         let mut shifts = [[0.0; 2]; 9];
         let scratch = &mut self.scratch;
         scratch.clear();
@@ -943,12 +949,11 @@ fn prefetch<T>(p: *const T) {
 /// Most candidates of a 3×3 neighbourhood: nine cells of at most nine
 /// slots ([`CellGrid::capacity`] is 4 or 9 for cells under 4/3 diameters).
 const MAX_CANDIDATES: usize = 81;
-/// Candidate arrays are this long: whole cells are copied past the last
-/// candidate.
-const SCRATCH_LEN: usize = MAX_CANDIDATES + 9;
+/// Candidate arrays are this long: nine whole cells, copied slot by slot.
+const SCRATCH_LEN: usize = MAX_CANDIDATES;
 
 /// Working space of one prediction, kept by the simulation so that it is
-/// never cleared or allocated in the event loop.
+/// never zero-filled or allocated in the event loop.
 ///
 /// The disks of up to nine cells are gathered into one list, each with the
 /// index of its cell's periodic shift; cells are copied whole, all their

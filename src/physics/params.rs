@@ -24,6 +24,10 @@ pub const MIN_BOX_DIAMETERS: f64 = 3.0;
 /// machine's memory is finite).
 pub const MAX_DISKS: usize = 50_000_000;
 
+/// Most cells of the cell list (2²⁷, about 2.7 GB of cell slots): bounds
+/// how dilute a box of N disks can be.
+pub const MAX_CELLS: f64 = 134_217_728.0;
+
 /// All parameters of one run. Times in s, lengths in m, speeds in m/s,
 /// rates in s⁻¹, mass in kg; temperatures in the paper's units `T = E/(N m v_r²)`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -242,6 +246,25 @@ impl Params {
                 note: Some(format!(
                     "the periodic box would be {diameters:.3} disk diameters wide, and the cell list needs more than {MIN_BOX_DIAMETERS}"
                 )),
+            });
+        }
+        // The cell list has about one cell per diameter², so a very dilute
+        // box needs more cells than memory holds: (L/σ)² = N π / (4 ν).
+        let cells = diameters * diameters;
+        if cells > MAX_CELLS {
+            let min_nu = self.n as f64 * PI / (4.0 * MAX_CELLS);
+            return Err(ParamError {
+                note: Some(format!(
+                    "the box would be {diameters:.0} diameters wide, and its cell list would \
+                     need {cells:.2e} cells (one per diameter squared), more than the \
+                     {MAX_CELLS:.2e} this program allows in memory; lower --n or raise --nu"
+                )),
+                ..error(
+                    "--nu",
+                    "area fraction nu",
+                    self.nu,
+                    format!("[{min_nu:.3e}, {CLOSE_PACKING:.6}) at N = {}", self.n),
+                )
             });
         }
         Ok(())

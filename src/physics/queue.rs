@@ -27,8 +27,8 @@
 //! so the minimum of the current bucket is the earliest time of the whole
 //! queue, not only up to round-off. Times that map to the current bucket or
 //! before go into the current bucket. `base` and `width` change only between
-//! years, when every bucket is empty. Ties go to the disk linked last;
-//! the same updates give the same order.
+//! years, when every bucket is empty. Ties go to the first disk in the
+//! bucket's list; the same updates give the same order.
 
 /// Target number of events per bucket.
 const PER_BUCKET: f64 = 2.0;
@@ -69,7 +69,7 @@ pub struct EventQueue {
     current: usize,
     /// Disks in the buckets (not the far list).
     in_buckets: usize,
-    /// Queries this year: the events taken from it.
+    /// Peeks this year (about the events taken from it; for the width).
     year_events: u64,
     /// Nothing is queued: the next update starts a new year at its time.
     exhausted: bool,
@@ -313,7 +313,8 @@ impl EventQueue {
     /// Starts an empty year at `base` (s) with buckets `width` wide (s).
     fn start_year(&mut self, base: f64, width: f64) {
         debug_assert!(self.in_buckets == 0);
-        let width = if width.is_finite() && width > 0.0 {
+        // A width so small that its inverse overflows would map times to NaN.
+        let width = if width.is_finite() && width >= f64::MIN_POSITIVE {
             width
         } else {
             1.0
