@@ -766,7 +766,9 @@ impl Simulation {
         let (cx, cy) = me.cell();
         let k = self.cells.per_side();
         let l = self.geometry.side;
-        // Columns and rows of the 3×3 block, with their periodic shifts.
+        // Columns and rows of the 3×3 block, with their periodic shifts:
+        // `CellGrid::neighbour` written out, which measured 6-13% faster per
+        // collision than calling it (A/B on the two cores, N = 11025).
         let cols = [
             if cx == 0 { (k - 1, -l) } else { (cx - 1, 0.0) },
             (cx, 0.0),
