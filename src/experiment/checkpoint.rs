@@ -27,7 +27,7 @@ use super::run::RunState;
 /// Magic bytes at the start of every checkpoint.
 pub const MAGIC: &[u8; 8] = b"GGCHKPT\n";
 /// Version of the layout and payload; files of other versions are refused.
-pub const FORMAT_VERSION: u32 = 2;
+pub const FORMAT_VERSION: u32 = 3;
 const HEADER: usize = 8 + 4 + 8 + 4;
 
 /// What is wrong with a checkpoint file.

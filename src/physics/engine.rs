@@ -92,10 +92,9 @@ struct Prediction {
     partner: u32,
     /// The partner's event count when the prediction was made.
     partner_events: u32,
-    /// Axis of the crossing: 0 = x, 1 = y.
+    /// Axis of the crossing: 0 = x, 1 = y (its direction is the sign of
+    /// the velocity along it).
     axis: u8,
-    /// Direction of the crossing along its axis.
-    forward: bool,
 }
 
 impl Prediction {
@@ -105,7 +104,6 @@ impl Prediction {
         partner: u32::MAX,
         partner_events: 0,
         axis: 0,
-        forward: true,
     };
 
     #[inline]
@@ -652,62 +650,60 @@ impl Simulation {
     }
 
     /// Disk `i` leaves its cell at the present.
+    ///
+    /// Written without branches on the axis and the direction of the
+    /// crossing (coin tosses for the branch predictor): the direction is the
+    /// sign of the velocity along the axis, which has not changed since the
+    /// prediction, and the cells are picked by indexing with the axis.
     fn cell_crossing(&mut self, i: usize, p: Prediction) {
         self.sync(i);
-        let k = self.cells.per_side();
-        let l = self.geometry.side;
-        let d = &mut self.disks[i];
-        let (ox, oy) = d.cell();
-        let (mut cx, mut cy) = (ox, oy);
         let axis = p.axis as usize;
-        let c = if axis == 0 { &mut cx } else { &mut cy };
-        if p.forward {
-            if *c + 1 == k {
-                *c = 0;
-                d.pos[axis] -= l;
-            } else {
-                *c += 1;
-            }
-        } else if *c == 0 {
-            *c = k - 1;
-            d.pos[axis] += l;
-        } else {
-            *c -= 1;
-        }
-        d.cx = cx as u16;
-        d.cy = cy as u16;
+        let other = 1 - axis;
+        let d = &mut self.disks[i];
+        let forward = d.vel[axis] > 0.0;
+        let step = 2 * forward as isize - 1;
+        let (ox, oy) = d.cell();
+        let mut cell = [ox, oy];
+        // Across the box's edge the disk re-enters on the other side.
+        let (along, wrap) = self.cells.neighbour(cell[axis], step);
+        d.pos[axis] -= wrap;
+        cell[axis] = along;
+        d.cx = cell[0] as u16;
+        d.cy = cell[1] as u16;
         self.cells.remove(self.cells.index(ox, oy), i as u32);
-        self.cells.insert(self.cells.index(cx, cy), i as u32);
+        self.cells
+            .insert(self.cells.index(cell[0], cell[1]), i as u32);
         self.tallies.counts.cell_crossings += 1;
 
-        let partner_valid =
-            p.collision.is_finite() && self.disks[p.partner as usize].events == p.partner_events;
-        if p.collision.is_finite() && !partner_valid {
+        let partner = if p.partner == u32::MAX {
+            i
+        } else {
+            p.partner as usize
+        };
+        let stale = p.collision.is_finite() & (self.disks[partner].events != p.partner_events);
+        if stale {
             self.predict(i);
             return;
         }
         // Same velocity: only the row or column that came into reach is new.
         let me = self.disks[i];
         let best = (p.collision - self.time, p.partner, p.partner_events);
-        let step = if p.forward { 1 } else { -1 };
+        let (ahead, ahead_shift) = self.cells.neighbour(along, step);
         // Three of the nine shifts are used.
         let mut shifts = [[0.0; 2]; 9];
         let scratch = &mut self.scratch;
         scratch.clear();
         for (image, o) in (-1..=1).enumerate() {
-            let (c, shift) = if axis == 0 {
-                let (nx, sx) = self.cells.neighbour(cx, step);
-                let (ny, sy) = self.cells.neighbour(cy, o);
-                (self.cells.index(nx, ny), [sx, sy])
-            } else {
-                let (ny, sy) = self.cells.neighbour(cy, step);
-                let (nx, sx) = self.cells.neighbour(cx, o);
-                (self.cells.index(nx, ny), [sx, sy])
-            };
-            shifts[image] = shift;
-            scratch.add(&self.cells, c, image as u8);
+            let (side, side_shift) = self.cells.neighbour(cell[other], o);
+            let mut c = [0; 2];
+            c[axis] = ahead;
+            c[other] = side;
+            shifts[image][axis] = ahead_shift;
+            shifts[image][other] = side_shift;
+            scratch.add(&self.cells, self.cells.index(c[0], c[1]), image as u8);
         }
-        let best = scratch.earliest(&self.disks, &me, &shifts, self.time, self.sigma2, best);
+        let best =
+            scratch.earliest::<true>(&self.disks, &me, &shifts, self.time, self.sigma2, best);
         self.store(i, &me, best);
     }
 
@@ -765,6 +761,9 @@ impl Simulation {
         let me = self.disks[i];
         let (cx, cy) = me.cell();
         let k = self.cells.per_side();
+        let none = (f64::INFINITY, u32::MAX, 0);
+        let scratch = &mut self.scratch;
+        scratch.clear();
         let l = self.geometry.side;
         // Columns and rows of the 3×3 block, with their periodic shifts:
         // `CellGrid::neighbour` written out, which measured 6-13% faster per
@@ -779,8 +778,6 @@ impl Simulation {
             (cy, 0.0),
             if cy + 1 == k { (0, l) } else { (cy + 1, 0.0) },
         ];
-        let scratch = &mut self.scratch;
-        scratch.clear();
         let mut shifts = [[0.0; 2]; 9];
         let mut image = 0;
         for (ny, sy) in rows {
@@ -790,8 +787,13 @@ impl Simulation {
                 image += 1;
             }
         }
-        let none = (f64::INFINITY, u32::MAX, 0);
-        let best = scratch.earliest(&self.disks, &me, &shifts, self.time, self.sigma2, none);
+        let (disks, now, sigma2) = (&self.disks, self.time, self.sigma2);
+        // Away from the box's edges no candidate needs a shift.
+        let best = if cx.wrapping_sub(1) < k - 2 && cy.wrapping_sub(1) < k - 2 {
+            scratch.earliest::<false>(disks, &me, &shifts, now, sigma2, none)
+        } else {
+            scratch.earliest::<true>(disks, &me, &shifts, now, sigma2, none)
+        };
         self.store(i, &me, best);
     }
 
@@ -800,45 +802,37 @@ impl Simulation {
     #[inline]
     fn store(&mut self, i: usize, me: &Disk, best: (f64, u32, u32)) {
         let now = self.time;
-        let (crossing, axis, forward) = self.next_crossing(me);
-        let p = if best.0.is_finite() {
-            Prediction {
-                collision: now + best.0,
-                crossing,
-                partner: best.1,
-                partner_events: best.2,
-                axis,
-                forward,
-            }
-        } else {
-            Prediction {
-                crossing,
-                axis,
-                forward,
-                ..Prediction::NONE
-            }
+        let (crossing, axis) = self.next_crossing(me);
+        // No branch on whether a collision was found: without one, `best`
+        // is `(∞, u32::MAX, 0)`, [`Prediction::NONE`]'s collision fields.
+        debug_assert!(best.0.is_finite() || (best.1, best.2) == (u32::MAX, 0));
+        let p = Prediction {
+            collision: now + best.0,
+            crossing,
+            partner: best.1,
+            partner_events: best.2,
+            axis,
         };
         self.predictions[i] = p;
         self.queue.update(i, p.key());
     }
 
-    /// Absolute time, axis and direction of the next cell crossing of a disk
-    /// at the present.
+    /// Absolute time and axis of the next cell crossing of a disk at the
+    /// present.
     #[inline]
-    fn next_crossing(&self, d: &Disk) -> (f64, u8, bool) {
+    fn next_crossing(&self, d: &Disk) -> (f64, u8) {
         let (cx, cy) = d.cell();
         // Branch-free: the signs of the velocity are unpredictable.
-        let along = |c: usize, x: f64, v: f64| -> (f64, bool) {
+        let along = |c: usize, x: f64, v: f64| -> f64 {
             let (lo, hi) = self.cells.bounds(c);
             let forward = v > 0.0;
-            let wall = if forward { hi } else { lo };
+            let wall = select(forward, hi, lo);
             let t = ((wall - x) / v).max(0.0);
-            (if v != 0.0 { t } else { f64::INFINITY }, forward)
+            select(v != 0.0, t, f64::INFINITY)
         };
-        let (tx, fx) = along(cx, d.pos[0], d.vel[0]);
-        let (ty, fy) = along(cy, d.pos[1], d.vel[1]);
-        let axis = (ty < tx) as u8;
-        (self.time + tx.min(ty), axis, [fx, fy][axis as usize])
+        let tx = along(cx, d.pos[0], d.vel[0]);
+        let ty = along(cy, d.pos[1], d.vel[1]);
+        (self.time + tx.min(ty), (ty < tx) as u8)
     }
 
     /// Predictions for all disks (all at the present), each pair computed
@@ -847,11 +841,10 @@ impl Simulation {
         let now = self.time;
         for i in 0..self.disks.len() {
             let d = self.disks[i];
-            let (crossing, axis, forward) = self.next_crossing(&d);
+            let (crossing, axis) = self.next_crossing(&d);
             self.predictions[i] = Prediction {
                 crossing,
                 axis,
-                forward,
                 ..Prediction::NONE
             };
         }
@@ -1002,14 +995,15 @@ impl Scratch {
 
     /// The earliest contact of disk `me` (at the present `now`) with the
     /// gathered candidates, whose positions are shifted by `shifts[image]`
-    /// (m), if earlier than `best`: `(delay, partner, partner's events)`.
+    /// (m; not at all unless `SHIFTED`), if earlier than `best`: `(delay,
+    /// partner, partner's events)`.
     /// Ties go to the candidate gathered first. The disk itself, if among
     /// the candidates, has `dr = dv = 0` and so never contacts.
     ///
     /// The running minimum is kept by selects, not branches: whether a
     /// candidate beats it is a coin toss for the branch predictor.
     #[inline(always)]
-    fn earliest(
+    fn earliest<const SHIFTED: bool>(
         &self,
         disks: &[Disk],
         me: &Disk,
@@ -1021,12 +1015,21 @@ impl Scratch {
         let (mut t, mut partner) = (best.0, u32::MAX);
         for (&k, &image) in self.disk[..self.len].iter().zip(&self.image) {
             let o = &disks[k as usize];
-            let shift = shifts[image as usize];
             let dt = now - o.t;
-            let dr = [
-                o.pos[0] + o.vel[0] * dt + shift[0] - me.pos[0],
-                o.pos[1] + o.vel[1] * dt + shift[1] - me.pos[1],
-            ];
+            let dr = if SHIFTED {
+                let shift = shifts[image as usize];
+                [
+                    o.pos[0] + o.vel[0] * dt + shift[0] - me.pos[0],
+                    o.pos[1] + o.vel[1] * dt + shift[1] - me.pos[1],
+                ]
+            } else {
+                // The same numbers as a shift of +0.0 but for the sign of a
+                // zero, which no contact time depends on.
+                [
+                    o.pos[0] + o.vel[0] * dt - me.pos[0],
+                    o.pos[1] + o.vel[1] * dt - me.pos[1],
+                ]
+            };
             let dv = [o.vel[0] - me.vel[0], o.vel[1] - me.vel[1]];
             let tk = contact_time(dr, dv, sigma2);
             let better = tk < t;
