@@ -42,7 +42,7 @@ use thiserror::Error;
 use super::cells::CellGrid;
 use super::contact::{collide, contact_time, select};
 use super::driving::Driving;
-use super::queue::EventQueue;
+use super::queue::{EventQueue, Payload};
 use super::theory::MeanField;
 
 /// Events the collapse detector looks back over.
@@ -71,6 +71,9 @@ pub struct Disk {
     pub cx: u16,
     /// Row of the cell holding the disk.
     pub cy: u16,
+    /// Axis of the next cell crossing: 0 = x, 1 = y (its direction is the
+    /// sign of the velocity along it).
+    pub crossing_axis: u8,
 }
 
 impl Disk {
@@ -81,8 +84,10 @@ impl Disk {
     }
 }
 
-/// A disk's predicted next events.
-#[derive(Clone, Copy, Debug, serde::Serialize, serde::Deserialize)]
+/// A disk's predicted next events, as the prediction of all disks after a
+/// kick gathers them (the event loop keeps them in the queue's nodes and
+/// the disks).
+#[derive(Clone, Copy, Debug)]
 struct Prediction {
     /// Absolute time of the earliest predicted collision, s (∞: none).
     collision: f64,
@@ -92,9 +97,6 @@ struct Prediction {
     partner: u32,
     /// The partner's event count when the prediction was made.
     partner_events: u32,
-    /// Axis of the crossing: 0 = x, 1 = y (its direction is the sign of
-    /// the velocity along it).
-    axis: u8,
 }
 
 impl Prediction {
@@ -103,7 +105,6 @@ impl Prediction {
         crossing: f64::INFINITY,
         partner: u32::MAX,
         partner_events: 0,
-        axis: 0,
     };
 
     #[inline]
@@ -214,7 +215,6 @@ pub struct Simulation {
     geometry: Geometry,
     sigma2: f64,
     disks: Vec<Disk>,
-    predictions: Vec<Prediction>,
     cells: CellGrid,
     queue: EventQueue,
     restitution: f64,
@@ -238,6 +238,9 @@ pub struct Simulation {
     /// Working space of the predictions (not part of the state).
     #[serde(skip)]
     scratch: Box<Scratch>,
+    /// Working space of the prediction of all disks (not part of the state).
+    #[serde(skip)]
+    pending: Vec<Prediction>,
 }
 
 impl Simulation {
@@ -289,6 +292,7 @@ impl Simulation {
                     events: 0,
                     cx: cx as u16,
                     cy: cy as u16,
+                    crossing_axis: 0,
                 }
             })
             .collect();
@@ -299,7 +303,6 @@ impl Simulation {
         let mut sim = Simulation {
             geometry,
             sigma2: sigma * sigma,
-            predictions: vec![Prediction::NONE; n],
             cells,
             queue: EventQueue::default(),
             restitution: 1.0,
@@ -319,6 +322,7 @@ impl Simulation {
             watch_start: 0.0,
             kick_buffer: Vec::with_capacity(n),
             scratch: Box::default(),
+            pending: Vec::new(),
             disks,
         };
         sim.kinetic = sim.kinetic_energy();
@@ -545,12 +549,11 @@ impl Simulation {
             return Err(EngineError::UnstableDriving { delta: d.delta });
         }
         loop {
-            let (disks, predictions) = (self.disks.as_ptr(), &self.predictions);
-            let (t_event, i) = self.queue.peek_with(|k| {
+            let disks = self.disks.as_ptr();
+            let (t_event, i) = self.queue.peek_with(|k, partner| {
                 prefetch(disks.wrapping_add(k));
-                // In the cache from an earlier call, most of the time; a
-                // prediction without partner (u32::MAX) prefetches `k` again.
-                let partner = predictions[k].partner;
+                // A prediction without partner (u32::MAX) prefetches `k`
+                // again.
                 let partner = if partner == u32::MAX {
                     k
                 } else {
@@ -568,7 +571,7 @@ impl Simulation {
                     break;
                 }
                 self.time = t_event;
-                self.disk_event(i);
+                self.disk_event(i, t_event);
                 self.watch_for_collapse()?;
             }
         }
@@ -578,11 +581,13 @@ impl Simulation {
         self.check_temperature()
     }
 
-    /// The event at the top of the queue, for disk `i`, at the present.
+    /// The event at the top of the queue, for disk `i`, at the present
+    /// `t_event`: its collision if that is the time it was queued at (the
+    /// earlier of collision and crossing), else its cell crossing.
     #[inline]
-    fn disk_event(&mut self, i: usize) {
-        let p = self.predictions[i];
-        if p.collision <= p.crossing {
+    fn disk_event(&mut self, i: usize, t_event: f64) {
+        let p = self.queue.payload(i);
+        if p.collision == t_event {
             let j = p.partner as usize;
             if self.disks[j].events == p.partner_events {
                 self.collision(i, j);
@@ -655,9 +660,9 @@ impl Simulation {
     /// crossing (coin tosses for the branch predictor): the direction is the
     /// sign of the velocity along the axis, which has not changed since the
     /// prediction, and the cells are picked by indexing with the axis.
-    fn cell_crossing(&mut self, i: usize, p: Prediction) {
+    fn cell_crossing(&mut self, i: usize, p: Payload) {
         self.sync(i);
-        let axis = p.axis as usize;
+        let axis = self.disks[i].crossing_axis as usize;
         let other = 1 - axis;
         let d = &mut self.disks[i];
         let forward = d.vel[axis] > 0.0;
@@ -806,15 +811,13 @@ impl Simulation {
         // No branch on whether a collision was found: without one, `best`
         // is `(∞, u32::MAX, 0)`, [`Prediction::NONE`]'s collision fields.
         debug_assert!(best.0.is_finite() || (best.1, best.2) == (u32::MAX, 0));
-        let p = Prediction {
+        let p = Payload {
             collision: now + best.0,
-            crossing,
             partner: best.1,
             partner_events: best.2,
-            axis,
         };
-        self.predictions[i] = p;
-        self.queue.update(i, p.key());
+        self.disks[i].crossing_axis = axis;
+        self.queue.update(i, p.collision.min(crossing), &p);
     }
 
     /// Absolute time and axis of the next cell crossing of a disk at the
@@ -839,18 +842,20 @@ impl Simulation {
     /// once over a half stencil of neighbour cells, then the queue rebuilt.
     fn predict_all(&mut self) {
         let now = self.time;
+        let mut pending = std::mem::take(&mut self.pending);
+        pending.clear();
         for i in 0..self.disks.len() {
             let d = self.disks[i];
             let (crossing, axis) = self.next_crossing(&d);
-            self.predictions[i] = Prediction {
+            self.disks[i].crossing_axis = axis;
+            pending.push(Prediction {
                 crossing,
-                axis,
                 ..Prediction::NONE
-            };
+            });
         }
         let k = self.cells.per_side();
         const HALF: [(isize, isize); 4] = [(1, 0), (1, 1), (0, 1), (-1, 1)];
-        let (cells, disks, predictions) = (&self.cells, &self.disks, &mut self.predictions);
+        let (cells, disks, predictions) = (&self.cells, &self.disks, &mut pending);
         let sigma2 = self.sigma2;
         for cy in 0..k {
             for cx in 0..k {
@@ -873,8 +878,17 @@ impl Simulation {
                 }
             }
         }
-        let keys: Vec<f64> = self.predictions.iter().map(Prediction::key).collect();
-        self.queue.rebuild(&keys, now);
+        let keys: Vec<f64> = pending.iter().map(Prediction::key).collect();
+        let payloads: Vec<Payload> = pending
+            .iter()
+            .map(|p| Payload {
+                collision: p.collision,
+                partner: p.partner,
+                partner_events: p.partner_events,
+            })
+            .collect();
+        self.queue.rebuild(&keys, &payloads, now);
+        self.pending = pending;
     }
 
     // ----- bookkeeping and watchdogs ----------------------------------------

@@ -3,12 +3,15 @@
 //! Phys. 221, 615 (2007)).
 //!
 //! Time is cut into a *year* of `B` buckets of equal width, each a doubly
-//! linked list threaded through one node per disk. An update unlinks the
-//! disk's node from its bucket and links it at the head of the bucket its
-//! new time falls in, or of the *far* list beyond the year: nothing is
-//! searched or moved. Each list starts at a head node of its own and ends
-//! at a shared end node, so that linking and unlinking need no branches
-//! (whose outcomes, list end or not, the processor cannot predict). The
+//! linked list threaded through one node per disk; a node also carries the
+//! disk's predicted collision ([`Payload`]), so that the event at the top
+//! of the queue comes with its prediction in the same cache line. An
+//! update unlinks the disk's node from its bucket and links it at the head
+//! of the bucket its new time falls in, or of the *far* list beyond the
+//! year: nothing is searched or moved. Each list starts at a head word of
+//! its own and ends at a shared end node, and a node records the word that
+//! links to it, so that linking and unlinking need no branches (whose
+//! outcomes, list end or not, the processor cannot predict). The
 //! earliest event is found by scanning the current bucket, which holds
 //! about [`PER_BUCKET`] events. When the year is used up,
 //! the far list is spread over a new year whose bucket width is re-tuned to
@@ -37,24 +40,55 @@ const BUCKETS_PER_DISK: usize = 2;
 /// `prev` of a disk without event (time ∞), in no list.
 const UNQUEUED: u32 = u32::MAX;
 
-/// A disk's place in the queue, or a list's head or end (16 bytes).
-#[derive(Clone, Copy, Debug, serde::Serialize, serde::Deserialize)]
-struct Node {
-    /// Event time, s (disks only).
-    time: f64,
-    /// Previous node in the list (a head node for the first), or
-    /// [`UNQUEUED`].
-    prev: u32,
-    /// Next node in the list (the end node after the last).
-    next: u32,
+/// Words (u32) per node.
+const NODE_WORDS: usize = 8;
+/// Word offsets in a node: the event time (two words), the word that links
+/// to this node (the `NEXT` word of the node before, or a list's head),
+/// the next node, and the prediction carried along (collision time, two
+/// words; partner; partner's event count).
+const TIME: usize = 0;
+const PREV: usize = 2;
+const NEXT: usize = 3;
+const COLLISION: usize = 4;
+const PARTNER: usize = 6;
+const PARTNER_EVENTS: usize = 7;
+
+/// What a disk's queue entry carries besides its time: its best predicted
+/// collision. The queue only stores it, next to the time it sorts by, so
+/// that the event at the top comes with its prediction in the same cache
+/// line.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Payload {
+    /// Absolute time of the predicted collision, s (∞: none).
+    pub collision: f64,
+    /// Collision partner (`u32::MAX`: none).
+    pub partner: u32,
+    /// The partner's event count when the prediction was made.
+    pub partner_events: u32,
 }
 
-/// Each disk's next event time, earliest first.
+impl Payload {
+    /// No collision predicted.
+    pub const NONE: Payload = Payload {
+        collision: f64::INFINITY,
+        partner: u32::MAX,
+        partner_events: 0,
+    };
+}
+
+/// Each disk's next event time, earliest first, with its [`Payload`].
+///
+/// Storage is one array of 32-bit words: a node of [`NODE_WORDS`] words
+/// per disk, one end node, then **one word per list head** (the first
+/// node's index). A node's `PREV` is the index of the *word* that links to
+/// it, a head or another node's `NEXT`, so unlinking writes through it
+/// without asking which of the two it is (no branch), and the heads take a
+/// quarter of the memory that whole head nodes would.
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
 pub struct EventQueue {
-    /// Disks' nodes `0..n`, then the head nodes of the `B` buckets, the head
-    /// node of the far list, and the end node that every list ends at.
-    nodes: Vec<Node>,
+    /// Nodes `0..n` (disks) and `n` (the end node every list ends at),
+    /// then the heads of the `B` buckets and of the far list.
+    words: Vec<u32>,
     /// Disks.
     n: usize,
     /// Buckets per year, `B`.
@@ -77,16 +111,16 @@ pub struct EventQueue {
 
 impl Default for EventQueue {
     fn default() -> Self {
-        EventQueue::build(&[], 0.0)
+        EventQueue::build(&[], &[], 0.0)
     }
 }
 
 impl EventQueue {
     /// A queue holding disk `i` with key `times[i]` (s, none earlier than
-    /// `now`; ∞ for a disk without event), in O(N).
-    pub fn build(times: &[f64], now: f64) -> Self {
+    /// `now`; ∞ for a disk without event) and payload `payloads[i]`, in O(N).
+    pub fn build(times: &[f64], payloads: &[Payload], now: f64) -> Self {
         let mut q = EventQueue {
-            nodes: Vec::new(),
+            words: Vec::new(),
             n: 0,
             buckets: 0,
             base: now,
@@ -97,25 +131,23 @@ impl EventQueue {
             year_events: 0,
             exhausted: false,
         };
-        q.rebuild(times, now);
+        q.rebuild(times, payloads, now);
         q
     }
 
-    /// Empties the queue and fills it with `times` as [`EventQueue::build`]
-    /// does, reusing its memory.
-    pub fn rebuild(&mut self, times: &[f64], now: f64) {
+    /// Empties the queue and fills it as [`EventQueue::build`] does,
+    /// reusing its memory.
+    pub fn rebuild(&mut self, times: &[f64], payloads: &[Payload], now: f64) {
+        assert_eq!(times.len(), payloads.len());
         self.n = times.len();
         self.buckets = (BUCKETS_PER_DISK * self.n).max(1).next_power_of_two();
         let end = self.end();
-        self.nodes.clear();
-        self.nodes.resize(
-            self.n + self.buckets + 2,
-            Node {
-                time: f64::INFINITY,
-                prev: UNQUEUED,
-                next: end,
-            },
-        );
+        self.words.clear();
+        self.words
+            .resize((self.n + 1) * NODE_WORDS + self.buckets + 1, end);
+        for i in 0..=self.n {
+            self.words[i * NODE_WORDS + PREV] = UNQUEUED;
+        }
         self.in_buckets = 0;
         // Event rate ≈ Σ 1 / (mean wait of a disk) ≈ count / mean residual.
         let (mut count, mut sum) = (0usize, 0.0);
@@ -131,10 +163,11 @@ impl EventQueue {
             1.0
         };
         self.start_year(now, width);
-        for (i, &t) in times.iter().enumerate() {
+        for (i, (&t, p)) in times.iter().zip(payloads).enumerate() {
+            self.set_payload(i, p);
             self.link(i as u32, t);
         }
-        self.exhausted = self.in_buckets == 0 && self.nodes[self.far_head()].next == end;
+        self.exhausted = self.in_buckets == 0 && self.words[self.far_head()] == end;
     }
 
     /// Number of disks in the queue.
@@ -147,56 +180,99 @@ impl EventQueue {
         self.n == 0
     }
 
-    /// Head node of bucket `b`.
+    /// Word of bucket `b`'s head.
     #[inline(always)]
     fn head(&self, b: usize) -> usize {
-        self.n + b
+        (self.n + 1) * NODE_WORDS + b
     }
 
-    /// Head node of the far list.
+    /// Word of the far list's head.
     #[inline(always)]
     fn far_head(&self) -> usize {
-        self.n + self.buckets
+        self.head(self.buckets)
     }
 
     /// The node every list ends at.
     #[inline(always)]
     fn end(&self) -> u32 {
-        (self.n + self.buckets + 1) as u32
+        self.n as u32
+    }
+
+    /// Word `w` of node `k`.
+    #[inline(always)]
+    fn word(k: u32, w: usize) -> usize {
+        k as usize * NODE_WORDS + w
+    }
+
+    #[inline(always)]
+    fn read_f64(&self, at: usize) -> f64 {
+        f64::from_bits(u64::from(self.words[at]) | (u64::from(self.words[at + 1]) << 32))
+    }
+
+    #[inline(always)]
+    fn write_f64(&mut self, at: usize, x: f64) {
+        let bits = x.to_bits();
+        self.words[at] = bits as u32;
+        self.words[at + 1] = (bits >> 32) as u32;
+    }
+
+    /// Event time of disk `i`, s (∞: none).
+    #[inline(always)]
+    pub fn time(&self, i: usize) -> f64 {
+        self.read_f64(Self::word(i as u32, TIME))
+    }
+
+    /// The payload stored with disk `i`'s event.
+    #[inline(always)]
+    pub fn payload(&self, i: usize) -> Payload {
+        let k = i as u32;
+        Payload {
+            collision: self.read_f64(Self::word(k, COLLISION)),
+            partner: self.words[Self::word(k, PARTNER)],
+            partner_events: self.words[Self::word(k, PARTNER_EVENTS)],
+        }
+    }
+
+    #[inline(always)]
+    fn set_payload(&mut self, i: usize, p: &Payload) {
+        let k = i as u32;
+        self.write_f64(Self::word(k, COLLISION), p.collision);
+        self.words[Self::word(k, PARTNER)] = p.partner;
+        self.words[Self::word(k, PARTNER_EVENTS)] = p.partner_events;
     }
 
     /// The earliest `(time, disk)`, or `(∞, 0)` when no disk has an event.
     #[inline]
     pub fn peek(&mut self) -> (f64, usize) {
-        self.peek_with(|_| {})
+        self.peek_with(|_, _| {})
     }
 
-    /// [`EventQueue::peek`], calling `touch(disk)` for the other disks of
-    /// the current bucket and the first of the next, whose events come
-    /// soon (to prefetch their data).
+    /// [`EventQueue::peek`], calling `touch(disk, partner)` for the other
+    /// disks of the current bucket and the first of the next, whose events
+    /// come soon, with their payloads' partners (to prefetch their data).
     #[inline]
-    pub fn peek_with(&mut self, mut touch: impl FnMut(usize)) -> (f64, usize) {
+    pub fn peek_with(&mut self, mut touch: impl FnMut(usize, u32)) -> (f64, usize) {
         self.year_events += 1;
         let end = self.end();
         loop {
-            let mut k = self.nodes[self.head(self.current)].next;
+            let mut k = self.words[self.head(self.current)];
             if k != end {
                 if self.current + 1 < self.buckets {
-                    let after = self.nodes[self.head(self.current + 1)].next;
+                    let after = self.words[self.head(self.current + 1)];
                     if after != end {
-                        touch(after as usize);
+                        touch(after as usize, self.words[Self::word(after, PARTNER)]);
                     }
                 }
                 // The minimum of the current bucket; the first one met wins ties.
-                let mut best = (self.nodes[k as usize].time, k);
-                k = self.nodes[k as usize].next;
+                let mut best = (self.read_f64(Self::word(k, TIME)), k);
+                k = self.words[Self::word(k, NEXT)];
                 while k != end {
-                    touch(k as usize);
-                    let n = &self.nodes[k as usize];
-                    if n.time < best.0 {
-                        best = (n.time, k);
+                    touch(k as usize, self.words[Self::word(k, PARTNER)]);
+                    let t = self.read_f64(Self::word(k, TIME));
+                    if t < best.0 {
+                        best = (t, k);
                     }
-                    k = n.next;
+                    k = self.words[Self::word(k, NEXT)];
                 }
                 return (best.0, best.1 as usize);
             }
@@ -209,15 +285,16 @@ impl EventQueue {
         }
     }
 
-    /// Sets the time of disk `i`'s next event to `t` (s, not before the last
-    /// time peeked; ∞: none).
+    /// Sets disk `i`'s next event to time `t` (s, not before the last
+    /// time peeked; ∞: none), carrying `payload`.
     #[inline]
-    pub fn update(&mut self, i: usize, t: f64) {
+    pub fn update(&mut self, i: usize, t: f64, payload: &Payload) {
         debug_assert!(!t.is_nan(), "NaN event time for disk {i}");
         self.unlink(i as u32);
         if self.exhausted && t < f64::INFINITY {
             self.start_year(t, self.width);
         }
+        self.set_payload(i, payload);
         self.link(i as u32, t);
     }
 
@@ -230,25 +307,23 @@ impl EventQueue {
     /// Takes disk `i`'s node out of its list.
     #[inline]
     fn unlink(&mut self, i: u32) {
-        let n = self.nodes[i as usize];
-        if n.prev == UNQUEUED {
+        let prev = self.words[Self::word(i, PREV)];
+        if prev == UNQUEUED {
             return;
         }
-        self.nodes[n.prev as usize].next = n.next;
-        self.nodes[n.next as usize].prev = n.prev;
-        self.in_buckets -= !self.is_far(n.time) as usize;
-        self.nodes[i as usize].prev = UNQUEUED;
+        let next = self.words[Self::word(i, NEXT)];
+        self.words[prev as usize] = next;
+        self.words[Self::word(next, PREV)] = prev;
+        self.in_buckets -= !self.is_far(self.time(i as usize)) as usize;
+        self.words[Self::word(i, PREV)] = UNQUEUED;
     }
 
     /// Puts disk `i`'s node (in no list) at the head of the list for time `t`.
     #[inline]
     fn link(&mut self, i: u32, t: f64) {
+        self.write_f64(Self::word(i, TIME), t);
         if t == f64::INFINITY {
-            self.nodes[i as usize] = Node {
-                time: t,
-                prev: UNQUEUED,
-                next: self.end(),
-            };
+            self.words[Self::word(i, PREV)] = UNQUEUED;
             return;
         }
         // The same monotone map as `is_far`: the current bucket takes
@@ -259,37 +334,28 @@ impl EventQueue {
         } else {
             (x as usize).min(self.buckets)
         };
-        let far = bucket == self.buckets;
-        let head = if far {
-            self.far_head()
-        } else {
-            self.head(bucket)
-        };
-        let next = self.nodes[head].next;
-        self.nodes[head].next = i;
-        self.nodes[next as usize].prev = i;
-        self.nodes[i as usize] = Node {
-            time: t,
-            prev: head as u32,
-            next,
-        };
-        self.in_buckets += !far as usize;
+        let head = self.head(bucket);
+        let next = self.words[head];
+        self.words[head] = i;
+        self.words[Self::word(next, PREV)] = Self::word(i, NEXT) as u32;
+        self.words[Self::word(i, PREV)] = head as u32;
+        self.words[Self::word(i, NEXT)] = next;
+        self.in_buckets += (bucket != self.buckets) as usize;
     }
 
     /// Spreads the far list over a new year; false if it is empty.
     fn new_year(&mut self) -> bool {
         let end = self.end();
         let far_head = self.far_head();
-        let mut k = self.nodes[far_head].next;
+        let mut k = self.words[far_head];
         if k == end {
             self.exhausted = true;
             return false;
         }
         let mut start = f64::INFINITY;
         while k != end {
-            let n = &self.nodes[k as usize];
-            start = start.min(n.time);
-            k = n.next;
+            start = start.min(self.time(k as usize));
+            k = self.words[Self::word(k, NEXT)];
         }
         // The year just ended spanned B widths and gave `year_events`
         // events: re-tune the width to that rate, by at most 8× per year.
@@ -300,10 +366,10 @@ impl EventQueue {
             f64::INFINITY
         };
         self.start_year(start, ideal.clamp(self.width / 8.0, self.width * 8.0));
-        let mut k = std::mem::replace(&mut self.nodes[far_head].next, end);
+        let mut k = std::mem::replace(&mut self.words[far_head], end);
         while k != end {
-            let next = self.nodes[k as usize].next;
-            let t = self.nodes[k as usize].time;
+            let next = self.words[Self::word(k, NEXT)];
+            let t = self.time(k as usize);
             self.link(k, t);
             k = next;
         }
@@ -333,6 +399,24 @@ mod tests {
     use super::*;
     use rand::{RngExt, SeedableRng};
 
+    /// A payload that names its disk and time, to check it travels along.
+    fn tag(i: usize, t: f64) -> Payload {
+        Payload {
+            collision: t,
+            partner: i as u32,
+            partner_events: 7,
+        }
+    }
+
+    fn queue(keys: &[f64]) -> EventQueue {
+        let payloads: Vec<Payload> = keys.iter().enumerate().map(|(i, &t)| tag(i, t)).collect();
+        EventQueue::build(keys, &payloads, 0.0)
+    }
+
+    fn set(q: &mut EventQueue, i: usize, t: f64) {
+        q.update(i, t, &tag(i, t));
+    }
+
     /// Pops in exact order under random updates, over rates that change by
     /// orders of magnitude (re-tuned widths, far lists, empty years).
     #[test]
@@ -340,7 +424,7 @@ mod tests {
         let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(7);
         let n = 500;
         let mut keys: Vec<f64> = (0..n).map(|_| rng.random::<f64>()).collect();
-        let mut q = EventQueue::build(&keys, 0.0);
+        let mut q = queue(&keys);
         let mut now = 0.0;
         let mut years = 0;
         let mut last_base = q.base;
@@ -351,6 +435,8 @@ mod tests {
             let min = keys.iter().cloned().fold(f64::INFINITY, f64::min);
             assert_eq!(t, min, "step {step}");
             assert_eq!(keys[i], t);
+            assert_eq!(q.payload(i), tag(i, t));
+            assert_eq!(q.time(i), t);
             assert!(t >= now);
             now = t;
             if q.base != last_base {
@@ -359,53 +445,53 @@ mod tests {
             }
             // move the top and one random disk, sometimes to no event
             keys[i] = now + scale * rng.random::<f64>().powi(3);
-            q.update(i, keys[i]);
+            set(&mut q, i, keys[i]);
             let j = rng.random_range(0..n);
             keys[j] = if rng.random::<f64>() < 0.01 {
                 f64::INFINITY
             } else {
                 now + scale * 2.0 * rng.random::<f64>()
             };
-            q.update(j, keys[j]);
+            set(&mut q, j, keys[j]);
         }
         assert!(years > 20, "only {years} years: the far list went untested");
     }
 
     #[test]
     fn infinite_keys_never_pop() {
-        let mut q = EventQueue::build(&[f64::INFINITY, 1.0, f64::INFINITY], 0.0);
+        let mut q = queue(&[f64::INFINITY, 1.0, f64::INFINITY]);
         assert_eq!(q.peek(), (1.0, 1));
-        q.update(1, f64::INFINITY);
+        set(&mut q, 1, f64::INFINITY);
         assert!(q.peek().0.is_infinite());
         // an exhausted queue starts afresh at the next update
-        q.update(2, 1.5);
+        set(&mut q, 2, 1.5);
         assert_eq!(q.peek(), (1.5, 2));
-        q.update(0, 1.5);
-        q.update(2, 7.0);
+        set(&mut q, 0, 1.5);
+        set(&mut q, 2, 7.0);
         assert_eq!(q.peek(), (1.5, 0));
-        let mut empty = EventQueue::build(&[f64::INFINITY; 4], 0.0);
+        let mut empty = queue(&[f64::INFINITY; 4]);
         assert!(empty.peek().0.is_infinite());
-        empty.update(3, 1e9);
+        set(&mut empty, 3, 1e9);
         assert_eq!(empty.peek(), (1e9, 3));
     }
 
     #[test]
     fn equal_times_and_repeated_updates() {
-        let mut q = EventQueue::build(&[2.0, 2.0, 2.0], 0.0);
+        let mut q = queue(&[2.0, 2.0, 2.0]);
         let mut seen = Vec::new();
         for _ in 0..3 {
             let (t, i) = q.peek();
             assert_eq!(t, 2.0);
             seen.push(i);
-            q.update(i, 3.0);
+            set(&mut q, i, 3.0);
         }
         seen.sort();
         assert_eq!(seen, [0, 1, 2]);
-        q.update(0, 3.5);
-        q.update(0, 3.0);
+        set(&mut q, 0, 3.5);
+        set(&mut q, 0, 3.0);
         let (t, i) = q.peek();
         assert_eq!(t, 3.0);
-        q.update(i, 10.0);
+        set(&mut q, i, 10.0);
         let (t2, i2) = q.peek();
         assert_eq!(t2, 3.0);
         assert_ne!(i2, i);
