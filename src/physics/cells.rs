@@ -8,6 +8,8 @@
 
 /// Most cells per box side.
 pub const MAX_PER_SIDE: usize = u16::MAX as usize;
+/// Words after the last cell (see [`CellGrid::slots_after`]).
+const PADDING: usize = 9;
 
 /// Cells of the periodic box and the disks in each.
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
@@ -20,7 +22,9 @@ pub struct CellGrid {
     side: f64,
     /// Most disks a cell can hold without overlaps beyond 10% of a diameter.
     capacity: usize,
-    /// `per_side² × (1 + capacity)` words: a count, then the disk indices.
+    /// `per_side² × (1 + capacity)` words: a count, then the disk indices;
+    /// then [`PADDING`] words, so that a cell's slots can be read in
+    /// blocks of `capacity` from any of its slots.
     slots: Vec<u32>,
 }
 
@@ -47,7 +51,7 @@ impl CellGrid {
             cell_side,
             side,
             capacity,
-            slots: vec![0; per_side * per_side * (1 + capacity)],
+            slots: vec![0; per_side * per_side * (1 + capacity) + PADDING],
         }
     }
 
@@ -137,10 +141,21 @@ impl CellGrid {
         )
     }
 
-    /// Adds disk `i` to cell `c`. Panics if the cell is full, which only
-    /// disks overlapping by more than 10% of a diameter can cause.
+    /// `capacity` words from the slot after `slot` of cell `c` on: the
+    /// members after it, then leftovers and the words of the cells that
+    /// follow (never read as members). For copying a cell's members but one
+    /// without a loop whose length varies.
     #[inline]
-    pub fn insert(&mut self, c: usize, i: u32) {
+    pub fn slots_after(&self, c: usize, slot: usize) -> &[u32] {
+        let from = c * (1 + self.capacity) + 2 + slot;
+        &self.slots[from..from + self.capacity]
+    }
+
+    /// Adds disk `i` to cell `c` and returns its slot there. Panics if the
+    /// cell is full, which only disks overlapping by more than 10% of a
+    /// diameter can cause.
+    #[inline]
+    pub fn insert(&mut self, c: usize, i: u32) -> u8 {
         let base = c * (1 + self.capacity);
         let count = self.slots[base] as usize;
         assert!(
@@ -149,20 +164,21 @@ impl CellGrid {
         );
         self.slots[base + 1 + count] = i;
         self.slots[base] = count as u32 + 1;
+        count as u8
     }
 
-    /// Removes disk `i` from cell `c`.
+    /// Removes the disk in slot `slot` of cell `c`, moving the cell's last
+    /// member into that slot, and returns the disk now in it (the removed
+    /// one if it was the last): its slot has changed to `slot`.
     #[inline]
-    pub fn remove(&mut self, c: usize, i: u32) {
+    pub fn remove(&mut self, c: usize, slot: usize) -> u32 {
         let base = c * (1 + self.capacity);
         let count = self.slots[base] as usize;
-        let members = &mut self.slots[base + 1..base + 1 + count];
-        let k = members
-            .iter()
-            .position(|&m| m == i)
-            .expect("disk missing from its cell");
-        members[k] = members[count - 1];
+        assert!(slot < count, "slot {slot} of a cell of {count} disks");
+        let moved = self.slots[base + count];
+        self.slots[base + 1 + slot] = moved;
         self.slots[base] = count as u32 - 1;
+        moved
     }
 
     /// Number of cells.
@@ -203,10 +219,15 @@ mod tests {
         let mut g = CellGrid::new(10.0, 1.0);
         assert_eq!(g.per_side(), 9);
         let c = g.index(8, 0);
-        g.insert(c, 5);
-        g.insert(c, 7);
-        g.remove(c, 5);
-        assert_eq!(g.members(c), &[7]);
+        assert_eq!(g.insert(c, 5), 0);
+        assert_eq!(g.insert(c, 7), 1);
+        assert_eq!(g.insert(c, 9), 2);
+        // the last member takes the removed one's slot
+        assert_eq!(g.remove(c, 0), 9);
+        assert_eq!(g.members(c), &[9, 7]);
+        assert_eq!(&g.slots_after(c, 0)[..1], &[7]);
+        assert_eq!(g.remove(c, 1), 7);
+        assert_eq!(g.members(c), &[9]);
         assert_eq!(g.neighbour(8, 1), (0, 10.0));
         assert_eq!(g.neighbour(0, -1), (8, -10.0));
         assert_eq!(g.locate(-0.5, 10.2), (8, 0));

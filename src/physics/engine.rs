@@ -74,6 +74,8 @@ pub struct Disk {
     /// Axis of the next cell crossing: 0 = x, 1 = y (its direction is the
     /// sign of the velocity along it).
     pub crossing_axis: u8,
+    /// The disk's slot in its cell's member list.
+    pub slot: u8,
 }
 
 impl Disk {
@@ -283,7 +285,7 @@ impl Simulation {
                     p[1].rem_euclid(geometry.side),
                 ];
                 let (cx, cy) = cells.locate(pos[0], pos[1]);
-                cells.insert(cells.index(cx, cy), i as u32);
+                let slot = cells.insert(cells.index(cx, cy), i as u32);
                 Disk {
                     pos,
                     vel: *v,
@@ -293,6 +295,7 @@ impl Simulation {
                     cx: cx as u16,
                     cy: cy as u16,
                     crossing_axis: 0,
+                    slot,
                 }
             })
             .collect();
@@ -675,8 +678,11 @@ impl Simulation {
         cell[axis] = along;
         d.cx = cell[0] as u16;
         d.cy = cell[1] as u16;
-        self.cells.remove(self.cells.index(ox, oy), i as u32);
-        self.cells
+        let slot = d.slot;
+        let moved = self.cells.remove(self.cells.index(ox, oy), slot as usize);
+        self.disks[moved as usize].slot = slot;
+        self.disks[i].slot = self
+            .cells
             .insert(self.cells.index(cell[0], cell[1]), i as u32);
         self.tallies.counts.cell_crossings += 1;
 
@@ -785,13 +791,21 @@ impl Simulation {
         ];
         let mut shifts = [[0.0; 2]; 9];
         let mut image = 0;
+        let mut own = 0;
         for (ny, sy) in rows {
             for (nx, sx) in cols {
                 shifts[image] = [sx, sy];
+                if image == 4 {
+                    own = scratch.len;
+                }
                 scratch.add(&self.cells, self.cells.index(nx, ny), image as u8);
                 image += 1;
             }
         }
+        // The disk itself needs no contact time: the last candidate takes
+        // its place.
+        debug_assert_eq!(scratch.disk[own + me.slot as usize], i as u32);
+        scratch.remove(own + me.slot as usize);
         let (disks, now, sigma2) = (&self.disks, self.time, self.sigma2);
         // Away from the box's edges no candidate needs a shift.
         let best = if cx.wrapping_sub(1) < k - 2 && cy.wrapping_sub(1) < k - 2 {
@@ -959,6 +973,7 @@ fn prefetch<T>(p: *const T) {
 /// slots ([`CellGrid::capacity`] is 4 or 9 for cells under 4/3 diameters).
 const MAX_CANDIDATES: usize = 81;
 /// Candidate arrays are this long: nine whole cells, copied slot by slot.
+/// Candidate arrays are this long: nine whole cells, copied slot by slot.
 const SCRATCH_LEN: usize = MAX_CANDIDATES;
 
 /// Working space of one prediction, kept by the simulation so that it is
@@ -1007,12 +1022,22 @@ impl Scratch {
         self.len = n + count;
     }
 
+    /// Takes out candidate `k`, moving the last one into its place.
+    #[inline(always)]
+    fn remove(&mut self, k: usize) {
+        let last = self.len - 1;
+        self.disk[k] = self.disk[last];
+        self.image[k] = self.image[last];
+        self.len = last;
+    }
+
     /// The earliest contact of disk `me` (at the present `now`) with the
     /// gathered candidates, whose positions are shifted by `shifts[image]`
     /// (m; not at all unless `SHIFTED`), if earlier than `best`: `(delay,
     /// partner, partner's events)`.
-    /// Ties go to the candidate gathered first. The disk itself, if among
-    /// the candidates, has `dr = dv = 0` and so never contacts.
+    /// Ties go to the candidate first in the list (exact ties of contact
+    /// times do not happen in practice). The disk itself, if among the
+    /// candidates, has `dr = dv = 0` and so never contacts.
     ///
     /// The running minimum is kept by selects, not branches: whether a
     /// candidate beats it is a coin toss for the branch predictor.
