@@ -22,6 +22,10 @@ pub struct CellGrid {
     side: f64,
     /// Most disks a cell can hold without overlaps beyond 10% of a diameter.
     capacity: usize,
+    /// Cell boundaries along either axis, m: `c × cell_side` for the lower
+    /// edge of column/row `c`, and the box side last (`per_side + 1`
+    /// values, a table so that a crossing time needs no conversion).
+    edges: Vec<f64>,
     /// `per_side² × (1 + capacity)` words: a count, then the disk indices;
     /// then [`PADDING`] words, so that a cell's slots can be read in
     /// blocks of `capacity` from any of its slots.
@@ -51,6 +55,15 @@ impl CellGrid {
             cell_side,
             side,
             capacity,
+            edges: (0..=per_side)
+                .map(|c| {
+                    if c == per_side {
+                        side
+                    } else {
+                        c as f64 * cell_side
+                    }
+                })
+                .collect(),
             slots: vec![0; per_side * per_side * (1 + capacity) + PADDING],
         }
     }
@@ -96,13 +109,7 @@ impl CellGrid {
     /// The last cell ends exactly at the box side.
     #[inline]
     pub fn bounds(&self, c: usize) -> (f64, f64) {
-        let lo = c as f64 * self.cell_side;
-        let hi = if c + 1 == self.per_side {
-            self.side
-        } else {
-            (c + 1) as f64 * self.cell_side
-        };
-        (lo, hi)
+        (self.edges[c], self.edges[c + 1])
     }
 
     /// The neighbour of column/row `c` at offset `d ∈ {-1, 0, 1}`, and the

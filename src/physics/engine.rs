@@ -703,7 +703,7 @@ impl Simulation {
         // Three of the nine shifts are used.
         let mut shifts = [[0.0; 2]; 9];
         let scratch = &mut self.scratch;
-        scratch.clear();
+        let mut len = 0;
         for (image, o) in (-1..=1).enumerate() {
             let (side, side_shift) = self.cells.neighbour(cell[other], o);
             let mut c = [0; 2];
@@ -711,10 +711,10 @@ impl Simulation {
             c[other] = side;
             shifts[image][axis] = ahead_shift;
             shifts[image][other] = side_shift;
-            scratch.add(&self.cells, self.cells.index(c[0], c[1]), image as u8);
+            len = scratch.add(len, &self.cells, self.cells.index(c[0], c[1]), image as u8);
         }
         let best =
-            scratch.earliest::<true>(&self.disks, &me, &shifts, self.time, self.sigma2, best);
+            scratch.earliest::<true>(len, &self.disks, &me, &shifts, self.time, self.sigma2, best);
         self.store(i, &me, best);
     }
 
@@ -774,7 +774,7 @@ impl Simulation {
         let k = self.cells.per_side();
         let none = (f64::INFINITY, u32::MAX, 0);
         let scratch = &mut self.scratch;
-        scratch.clear();
+        let mut len = 0;
         let l = self.geometry.side;
         // Columns and rows of the 3×3 block, with their periodic shifts:
         // `CellGrid::neighbour` written out, which measured 6-13% faster per
@@ -796,22 +796,22 @@ impl Simulation {
             for (nx, sx) in cols {
                 shifts[image] = [sx, sy];
                 if image == 4 {
-                    own = scratch.len;
+                    own = len;
                 }
-                scratch.add(&self.cells, self.cells.index(nx, ny), image as u8);
+                len = scratch.add(len, &self.cells, self.cells.index(nx, ny), image as u8);
                 image += 1;
             }
         }
         // The disk itself needs no contact time: the last candidate takes
         // its place.
         debug_assert_eq!(scratch.disk[own + me.slot as usize], i as u32);
-        scratch.remove(own + me.slot as usize);
+        len = scratch.remove(len, own + me.slot as usize);
         let (disks, now, sigma2) = (&self.disks, self.time, self.sigma2);
         // Away from the box's edges no candidate needs a shift.
         let best = if cx.wrapping_sub(1) < k - 2 && cy.wrapping_sub(1) < k - 2 {
-            scratch.earliest::<false>(disks, &me, &shifts, now, sigma2, none)
+            scratch.earliest::<false>(len, disks, &me, &shifts, now, sigma2, none)
         } else {
-            scratch.earliest::<true>(disks, &me, &shifts, now, sigma2, none)
+            scratch.earliest::<true>(len, disks, &me, &shifts, now, sigma2, none)
         };
         self.store(i, &me, best);
     }
@@ -988,7 +988,6 @@ const SCRATCH_LEN: usize = MAX_CANDIDATES;
 struct Scratch {
     disk: [u32; SCRATCH_LEN],
     image: [u8; SCRATCH_LEN],
-    len: usize,
 }
 
 impl Default for Scratch {
@@ -996,22 +995,19 @@ impl Default for Scratch {
         Scratch {
             disk: [0; SCRATCH_LEN],
             image: [0; SCRATCH_LEN],
-            len: 0,
         }
     }
 }
 
 impl Scratch {
+    /// Appends the members of cell `c`, seen through periodic image
+    /// `image`, to the `len` candidates gathered so far; returns the new
+    /// count. (The count is passed around, not kept in the scratch, so that
+    /// it stays in a register.)
     #[inline(always)]
-    fn clear(&mut self) {
-        self.len = 0;
-    }
-
-    /// Appends the members of cell `c`, seen through periodic image `image`.
-    #[inline(always)]
-    fn add(&mut self, cells: &CellGrid, c: usize, image: u8) {
+    fn add(&mut self, len: usize, cells: &CellGrid, c: usize, image: u8) -> usize {
         let (count, slots) = cells.slots(c);
-        let n = self.len;
+        let n = len;
         if let Ok(four) = <&[u32; 4]>::try_from(slots) {
             self.disk[n..n + 4].copy_from_slice(four);
             self.image[n..n + 4].copy_from_slice(&[image; 4]);
@@ -1019,16 +1015,17 @@ impl Scratch {
             self.disk[n..n + slots.len()].copy_from_slice(slots);
             self.image[n..n + slots.len()].fill(image);
         }
-        self.len = n + count;
+        n + count
     }
 
-    /// Takes out candidate `k`, moving the last one into its place.
+    /// Takes candidate `k` out of `len`, moving the last one into its
+    /// place; returns the new count.
     #[inline(always)]
-    fn remove(&mut self, k: usize) {
-        let last = self.len - 1;
+    fn remove(&mut self, len: usize, k: usize) -> usize {
+        let last = len - 1;
         self.disk[k] = self.disk[last];
         self.image[k] = self.image[last];
-        self.len = last;
+        last
     }
 
     /// The earliest contact of disk `me` (at the present `now`) with the
@@ -1042,8 +1039,10 @@ impl Scratch {
     /// The running minimum is kept by selects, not branches: whether a
     /// candidate beats it is a coin toss for the branch predictor.
     #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     fn earliest<const SHIFTED: bool>(
         &self,
+        len: usize,
         disks: &[Disk],
         me: &Disk,
         shifts: &[[f64; 2]; 9],
@@ -1052,7 +1051,7 @@ impl Scratch {
         best: (f64, u32, u32),
     ) -> (f64, u32, u32) {
         let (mut t, mut partner) = (best.0, u32::MAX);
-        for (&k, &image) in self.disk[..self.len].iter().zip(&self.image) {
+        for (&k, &image) in self.disk[..len].iter().zip(&self.image) {
             let o = &disks[k as usize];
             let dt = now - o.t;
             let dr = if SHIFTED {

@@ -141,6 +141,7 @@ impl EventQueue {
         assert_eq!(times.len(), payloads.len());
         self.n = times.len();
         self.buckets = (BUCKETS_PER_DISK * self.n).max(1).next_power_of_two();
+        assert!(self.buckets <= 1 << 28, "too many disks for the queue");
         let end = self.end();
         self.words.clear();
         self.words
@@ -204,6 +205,20 @@ impl EventQueue {
         k as usize * NODE_WORDS + w
     }
 
+    /// The words of node `k` (one bounds check for all of them).
+    #[inline(always)]
+    fn node(&self, k: u32) -> &[u32; NODE_WORDS] {
+        let at = k as usize * NODE_WORDS;
+        self.words[at..at + NODE_WORDS].try_into().unwrap()
+    }
+
+    /// The words of node `k`, to change.
+    #[inline(always)]
+    fn node_mut(&mut self, k: u32) -> &mut [u32; NODE_WORDS] {
+        let at = k as usize * NODE_WORDS;
+        (&mut self.words[at..at + NODE_WORDS]).try_into().unwrap()
+    }
+
     #[inline(always)]
     fn read_f64(&self, at: usize) -> f64 {
         f64::from_bits(u64::from(self.words[at]) | (u64::from(self.words[at + 1]) << 32))
@@ -264,15 +279,17 @@ impl EventQueue {
                     }
                 }
                 // The minimum of the current bucket; the first one met wins ties.
-                let mut best = (self.read_f64(Self::word(k, TIME)), k);
-                k = self.words[Self::word(k, NEXT)];
+                let mut best = (self.time(k as usize), k);
+                k = self.node(k)[NEXT];
                 while k != end {
-                    touch(k as usize, self.words[Self::word(k, PARTNER)]);
-                    let t = self.read_f64(Self::word(k, TIME));
+                    let node = self.node(k);
+                    touch(k as usize, node[PARTNER]);
+                    let t =
+                        f64::from_bits(u64::from(node[TIME]) | (u64::from(node[TIME + 1]) << 32));
                     if t < best.0 {
                         best = (t, k);
                     }
-                    k = self.words[Self::word(k, NEXT)];
+                    k = node[NEXT];
                 }
                 return (best.0, best.1 as usize);
             }
@@ -301,21 +318,22 @@ impl EventQueue {
     /// Whether time `t` belongs to the far list in the current year.
     #[inline(always)]
     fn is_far(&self, t: f64) -> bool {
-        (t - self.base) * self.inv_width >= self.buckets as f64
+        (t - self.base) * self.inv_width >= self.buckets as u32 as f64
     }
 
     /// Takes disk `i`'s node out of its list.
     #[inline]
     fn unlink(&mut self, i: u32) {
-        let prev = self.words[Self::word(i, PREV)];
+        let node = self.node(i);
+        let (prev, next) = (node[PREV], node[NEXT]);
         if prev == UNQUEUED {
             return;
         }
-        let next = self.words[Self::word(i, NEXT)];
+        let time = self.time(i as usize);
         self.words[prev as usize] = next;
-        self.words[Self::word(next, PREV)] = prev;
-        self.in_buckets -= !self.is_far(self.time(i as usize)) as usize;
-        self.words[Self::word(i, PREV)] = UNQUEUED;
+        self.node_mut(next)[PREV] = prev;
+        self.in_buckets -= !self.is_far(time) as usize;
+        self.node_mut(i)[PREV] = UNQUEUED;
     }
 
     /// Puts disk `i`'s node (in no list) at the head of the list for time `t`.
@@ -329,17 +347,20 @@ impl EventQueue {
         // The same monotone map as `is_far`: the current bucket takes
         // everything up to its end, the far list everything past the year.
         let x = (t - self.base) * self.inv_width;
-        let bucket = if x < (self.current + 1) as f64 {
+        // Bucket numbers fit in 32 bits (`B ≤ 2²⁸`), whose conversions to
+        // and from f64 are one instruction each, unlike 64-bit ones.
+        let bucket = if x < (self.current + 1) as u32 as f64 {
             self.current
         } else {
-            (x as usize).min(self.buckets)
+            x.min(self.buckets as u32 as f64) as u32 as usize
         };
         let head = self.head(bucket);
         let next = self.words[head];
         self.words[head] = i;
-        self.words[Self::word(next, PREV)] = Self::word(i, NEXT) as u32;
-        self.words[Self::word(i, PREV)] = head as u32;
-        self.words[Self::word(i, NEXT)] = next;
+        self.node_mut(next)[PREV] = Self::word(i, NEXT) as u32;
+        let node = self.node_mut(i);
+        node[PREV] = head as u32;
+        node[NEXT] = next;
         self.in_buckets += (bucket != self.buckets) as usize;
     }
 
