@@ -86,6 +86,41 @@ impl Disk {
     }
 }
 
+/// What a prediction needs of the predicting disk, read field by field: a
+/// copy of the whole 64-byte disk just after its position, time or velocity
+/// were written would stall, because a load that spans several recent
+/// smaller stores cannot take its data from them.
+#[derive(Clone, Copy, Debug)]
+struct Mover {
+    /// Position at the present, m.
+    pos: [f64; 2],
+    /// Velocity, m/s.
+    vel: [f64; 2],
+    /// Column and row of the disk's cell.
+    cx: u16,
+    cy: u16,
+    /// The disk's slot in its cell.
+    slot: u8,
+}
+
+impl Mover {
+    #[inline(always)]
+    fn of(d: &Disk) -> Self {
+        Mover {
+            pos: d.pos,
+            vel: d.vel,
+            cx: d.cx,
+            cy: d.cy,
+            slot: d.slot,
+        }
+    }
+
+    #[inline(always)]
+    fn cell(&self) -> (usize, usize) {
+        (self.cx as usize, self.cy as usize)
+    }
+}
+
 /// A disk's predicted next events, as the prediction of all disks after a
 /// kick gathers them (the event loop keeps them in the queue's nodes and
 /// the disks).
@@ -609,9 +644,14 @@ impl Simulation {
         let now = self.time;
         self.sync(i);
         self.sync(j);
-        let (pi, pj) = (self.disks[i], self.disks[j]);
+        // Field by field, not whole disks (see `Mover`).
+        let (pi, pj) = (&self.disks[i], &self.disks[j]);
+        let (pi, pj) = (
+            (pi.pos, pi.vel, pi.last_collision),
+            (pj.pos, pj.vel, pj.last_collision),
+        );
         let l = self.geometry.side;
-        let mut dr = [pi.pos[0] - pj.pos[0], pi.pos[1] - pj.pos[1]];
+        let mut dr = [pi.0[0] - pj.0[0], pi.0[1] - pj.0[1]];
         for c in &mut dr {
             if *c > 0.5 * l {
                 *c -= l;
@@ -619,8 +659,8 @@ impl Simulation {
                 *c += l;
             }
         }
-        let dv = [pi.vel[0] - pj.vel[0], pi.vel[1] - pj.vel[1]];
-        let tc = now - pi.last_collision < self.t_c || now - pj.last_collision < self.t_c;
+        let dv = [pi.1[0] - pj.1[0], pi.1[1] - pj.1[1]];
+        let tc = now - pi.2 < self.t_c || now - pj.2 < self.t_c;
         let e = if tc { 1.0 } else { self.restitution };
         if tc && self.restitution < 1.0 {
             self.tallies.counts.tc_activations += 1;
@@ -628,15 +668,13 @@ impl Simulation {
         let c = collide(dr, dv, e);
         {
             let a = &mut self.disks[i];
-            a.vel[0] += c.dv_i[0];
-            a.vel[1] += c.dv_i[1];
+            a.vel = [a.vel[0] + c.dv_i[0], a.vel[1] + c.dv_i[1]];
             a.events = a.events.wrapping_add(1);
             a.last_collision = now;
         }
         {
             let b = &mut self.disks[j];
-            b.vel[0] -= c.dv_i[0];
-            b.vel[1] -= c.dv_i[1];
+            b.vel = [b.vel[0] - c.dv_i[0], b.vel[1] - c.dv_i[1]];
             b.events = b.events.wrapping_add(1);
             b.last_collision = now;
         }
@@ -674,16 +712,21 @@ impl Simulation {
         let mut cell = [ox, oy];
         // Across the box's edge the disk re-enters on the other side.
         let (along, wrap) = self.cells.neighbour(cell[axis], step);
-        d.pos[axis] -= wrap;
+        // The position in one 16-byte store, not a store into its
+        // component `axis` (see `Mover`); subtracting 0 changes nothing.
+        let wrap = [select(axis == 0, wrap, 0.0), select(axis == 1, wrap, 0.0)];
+        d.pos = [d.pos[0] - wrap[0], d.pos[1] - wrap[1]];
         cell[axis] = along;
         d.cx = cell[0] as u16;
         d.cy = cell[1] as u16;
         let slot = d.slot;
+        let mut me = Mover::of(d);
         let moved = self.cells.remove(self.cells.index(ox, oy), slot as usize);
         self.disks[moved as usize].slot = slot;
-        self.disks[i].slot = self
+        me.slot = self
             .cells
             .insert(self.cells.index(cell[0], cell[1]), i as u32);
+        self.disks[i].slot = me.slot;
         self.tallies.counts.cell_crossings += 1;
 
         let partner = if p.partner == u32::MAX {
@@ -697,7 +740,6 @@ impl Simulation {
             return;
         }
         // Same velocity: only the row or column that came into reach is new.
-        let me = self.disks[i];
         let best = (p.collision - self.time, p.partner, p.partner_events);
         let (ahead, ahead_shift) = self.cells.neighbour(along, step);
         // Three of the nine shifts are used.
@@ -752,8 +794,8 @@ impl Simulation {
         let now = self.time;
         let d = &mut self.disks[i];
         let dt = now - d.t;
-        d.pos[0] += d.vel[0] * dt;
-        d.pos[1] += d.vel[1] * dt;
+        // One 16-byte store for the position (see `Mover`).
+        d.pos = [d.pos[0] + d.vel[0] * dt, d.pos[1] + d.vel[1] * dt];
         d.t = now;
     }
 
@@ -769,7 +811,7 @@ impl Simulation {
 
     /// Full prediction for disk `i` (at the present) against its 3×3 cells.
     fn predict(&mut self, i: usize) {
-        let me = self.disks[i];
+        let me = Mover::of(&self.disks[i]);
         let (cx, cy) = me.cell();
         let k = self.cells.per_side();
         let none = (f64::INFINITY, u32::MAX, 0);
@@ -819,7 +861,7 @@ impl Simulation {
     /// Stores disk `i`'s best collision `(delay, partner, partner's event
     /// count)` and its next crossing, and updates the queue.
     #[inline]
-    fn store(&mut self, i: usize, me: &Disk, best: (f64, u32, u32)) {
+    fn store(&mut self, i: usize, me: &Mover, best: (f64, u32, u32)) {
         let now = self.time;
         let (crossing, axis) = self.next_crossing(me);
         // No branch on whether a collision was found: without one, `best`
@@ -837,7 +879,7 @@ impl Simulation {
     /// Absolute time and axis of the next cell crossing of a disk at the
     /// present.
     #[inline]
-    fn next_crossing(&self, d: &Disk) -> (f64, u8) {
+    fn next_crossing(&self, d: &Mover) -> (f64, u8) {
         let (cx, cy) = d.cell();
         // Branch-free: the signs of the velocity are unpredictable.
         let along = |c: usize, x: f64, v: f64| -> f64 {
@@ -860,7 +902,7 @@ impl Simulation {
         pending.clear();
         for i in 0..self.disks.len() {
             let d = self.disks[i];
-            let (crossing, axis) = self.next_crossing(&d);
+            let (crossing, axis) = self.next_crossing(&Mover::of(&d));
             self.disks[i].crossing_axis = axis;
             pending.push(Prediction {
                 crossing,
@@ -1044,7 +1086,7 @@ impl Scratch {
         &self,
         len: usize,
         disks: &[Disk],
-        me: &Disk,
+        me: &Mover,
         shifts: &[[f64; 2]; 9],
         now: f64,
         sigma2: f64,
@@ -1074,11 +1116,15 @@ impl Scratch {
             t = select(better, tk, t);
             partner = std::hint::select_unpredictable(better, k, partner);
         }
-        if partner == u32::MAX {
-            best
-        } else {
-            (t, partner, disks[partner as usize].events)
-        }
+        // Without a branch on whether a candidate won (a coin toss): read
+        // some disk's count either way, and keep `best`'s if none did.
+        let found = partner != u32::MAX;
+        let events = disks[std::hint::select_unpredictable(found, partner, 0) as usize].events;
+        (
+            t,
+            std::hint::select_unpredictable(found, partner, best.1),
+            std::hint::select_unpredictable(found, events, best.2),
+        )
     }
 }
 
