@@ -275,9 +275,10 @@ pub struct Simulation {
     /// Working space of the predictions (not part of the state).
     #[serde(skip)]
     scratch: Box<Scratch>,
-    /// Working space of the prediction of all disks (not part of the state).
+    /// Working space of the prediction of all disks: the predictions, and
+    /// the queue's keys and payloads made from them (not part of the state).
     #[serde(skip)]
-    pending: Vec<Prediction>,
+    pending: (Vec<Prediction>, Vec<f64>, Vec<Payload>),
 }
 
 impl Simulation {
@@ -360,7 +361,7 @@ impl Simulation {
             watch_start: 0.0,
             kick_buffer: Vec::with_capacity(n),
             scratch: Box::default(),
-            pending: Vec::new(),
+            pending: Default::default(),
             disks,
         };
         sim.kinetic = sim.kinetic_energy();
@@ -878,7 +879,7 @@ impl Simulation {
 
     /// Absolute time and axis of the next cell crossing of a disk at the
     /// present.
-    #[inline]
+    #[inline(always)]
     fn next_crossing(&self, d: &Mover) -> (f64, u8) {
         let (cx, cy) = d.cell();
         // Branch-free: the signs of the velocity are unpredictable.
@@ -898,7 +899,7 @@ impl Simulation {
     /// once over a half stencil of neighbour cells, then the queue rebuilt.
     fn predict_all(&mut self) {
         let now = self.time;
-        let mut pending = std::mem::take(&mut self.pending);
+        let (mut pending, mut keys, mut payloads) = std::mem::take(&mut self.pending);
         pending.clear();
         for i in 0..self.disks.len() {
             let d = self.disks[i];
@@ -934,17 +935,16 @@ impl Simulation {
                 }
             }
         }
-        let keys: Vec<f64> = pending.iter().map(Prediction::key).collect();
-        let payloads: Vec<Payload> = pending
-            .iter()
-            .map(|p| Payload {
-                collision: p.collision,
-                partner: p.partner,
-                partner_events: p.partner_events,
-            })
-            .collect();
+        keys.clear();
+        keys.extend(pending.iter().map(Prediction::key));
+        payloads.clear();
+        payloads.extend(pending.iter().map(|p| Payload {
+            collision: p.collision,
+            partner: p.partner,
+            partner_events: p.partner_events,
+        }));
         self.queue.rebuild(&keys, &payloads, now);
-        self.pending = pending;
+        self.pending = (pending, keys, payloads);
     }
 
     // ----- bookkeeping and watchdogs ----------------------------------------
