@@ -67,10 +67,9 @@ pub struct Disk {
     /// Number of velocity changes so far (wraps); predictions made with an
     /// older count are stale.
     pub events: u32,
-    /// Column of the cell holding the disk.
-    pub cx: u16,
-    /// Row of the cell holding the disk.
-    pub cy: u16,
+    /// Column and row of the cell holding the disk (one field, written
+    /// and read whole).
+    pub cell: [u16; 2],
     /// Axis of the next cell crossing: 0 = x, 1 = y (its direction is the
     /// sign of the velocity along it).
     pub crossing_axis: u8,
@@ -82,7 +81,7 @@ impl Disk {
     /// `(column, row)` of the disk's cell.
     #[inline(always)]
     fn cell(&self) -> (usize, usize) {
-        (self.cx as usize, self.cy as usize)
+        (self.cell[0] as usize, self.cell[1] as usize)
     }
 }
 
@@ -97,8 +96,7 @@ struct Mover {
     /// Velocity, m/s.
     vel: [f64; 2],
     /// Column and row of the disk's cell.
-    cx: u16,
-    cy: u16,
+    cell: [u16; 2],
     /// The disk's slot in its cell.
     slot: u8,
 }
@@ -109,15 +107,14 @@ impl Mover {
         Mover {
             pos: d.pos,
             vel: d.vel,
-            cx: d.cx,
-            cy: d.cy,
+            cell: d.cell,
             slot: d.slot,
         }
     }
 
     #[inline(always)]
     fn cell(&self) -> (usize, usize) {
-        (self.cx as usize, self.cy as usize)
+        (self.cell[0] as usize, self.cell[1] as usize)
     }
 }
 
@@ -328,8 +325,7 @@ impl Simulation {
                     t: 0.0,
                     last_collision: f64::NEG_INFINITY,
                     events: 0,
-                    cx: cx as u16,
-                    cy: cy as u16,
+                    cell: [cx as u16, cy as u16],
                     crossing_axis: 0,
                     slot,
                 }
@@ -718,8 +714,7 @@ impl Simulation {
         let wrap = [select(axis == 0, wrap, 0.0), select(axis == 1, wrap, 0.0)];
         d.pos = [d.pos[0] - wrap[0], d.pos[1] - wrap[1]];
         cell[axis] = along;
-        d.cx = cell[0] as u16;
-        d.cy = cell[1] as u16;
+        d.cell = [cell[0] as u16, cell[1] as u16];
         let slot = d.slot;
         let mut me = Mover::of(d);
         let moved = self.cells.remove(self.cells.index(ox, oy), slot as usize);
