@@ -6,28 +6,38 @@
 //! - **Delayed states.** Each disk stores its position at its own time `t`;
 //!   a disk is brought to the present only when an event touches it.
 //! - **One queue entry per disk**, keyed by the earlier of its best
-//!   predicted collision and its next cell crossing ([`EventQueue`]).
+//!   predicted collision and its next cell crossing ([`EventQueue`]); the
+//!   entry carries the collision's partner, so the event at the top comes
+//!   with its prediction.
 //! - **Stale predictions** are recognised in O(1): a prediction records the
 //!   partner's event count, and the partner's count moves on whenever its
 //!   velocity changes. A stale prediction reaching the top of the queue makes
-//!   its disk predict afresh.
+//!   its disk predict afresh; until then it stands for a lower bound: every
+//!   neighbour that kept its velocity contacts the disk later.
 //! - **Cell list** ([`CellGrid`]) with cells of at least one diameter: a full
-//!   prediction scans 3×3 cells; after a cell crossing only the three cells
-//!   that came into reach are scanned, since the disk's velocity did not
-//!   change.
+//!   prediction scans 3×3 cells, the disk itself left out (it knows its
+//!   slot in its cell); after a cell crossing only the three cells that
+//!   came into reach are scanned, since the disk's velocity did not change,
+//!   and against the stored best even when that is stale (its time is
+//!   still the bound above).
 //! - **Kicks** bring every disk to the present, change all velocities, and
 //!   predict everything again with a half stencil (each pair once).
 //! - **Memory**: a disk is one 64-byte cache line; the loop prefetches the
 //!   disks whose events come next, and their partners; coin-toss decisions
-//!   (which candidate is earliest, which wall comes first) are selects,
-//!   not branches (docs/performance.md has the measurements).
+//!   (which candidate is earliest, which wall comes first, which axis a
+//!   crossing is on) are selects, not branches; positions and velocities
+//!   are stored as whole pairs and predictions read only the fields they
+//!   need, so that loads right after an event's stores are forwarded from
+//!   them (docs/performance.md has the measurements).
 //!
 //! Why no collision is missed: a disk's prediction is the minimum over all
 //! disks within reach of its cell neighbourhood, valid until either partner
 //! changes velocity (then the changed disk predicts against all its
-//! neighbours) or leaves the neighbourhood (then the crossing disk scans the
-//! cells that came into reach). Cells are wider than a diameter, so disks
-//! outside the 3×3 neighbourhood cannot touch.
+//! neighbours, this one included) or leaves the neighbourhood (then the
+//! crossing disk scans the cells that came into reach). So every contact
+//! is in the prediction of one of its two disks until one of them changes
+//! velocity. Cells are wider than a diameter, so disks outside the 3×3
+//! neighbourhood cannot touch.
 //!
 //! Failures are detected, not suffered: runaway heating (temperature over a
 //! limit or not finite) and an inelastic collapse that the TC model cannot
@@ -725,16 +735,11 @@ impl Simulation {
         self.disks[i].slot = me.slot;
         self.tallies.counts.cell_crossings += 1;
 
-        let partner = if p.partner == u32::MAX {
-            i
-        } else {
-            p.partner as usize
-        };
-        let stale = p.collision.is_finite() & (self.disks[partner].events != p.partner_events);
-        if stale {
-            self.predict(i);
-            return;
-        }
+        // A best contact whose partner has since changed velocity is kept
+        // as it is: it pops as a stale event at its time and the disk then
+        // predicts afresh. Until then no neighbour that kept its velocity
+        // can touch the disk (their contacts were all later), and one that
+        // changed predicted against the disk itself.
         // Same velocity: only the row or column that came into reach is new.
         let best = (p.collision - self.time, p.partner, p.partner_events);
         let (ahead, ahead_shift) = self.cells.neighbour(along, step);
