@@ -8,8 +8,6 @@
 
 /// Most cells per box side.
 pub const MAX_PER_SIDE: usize = u16::MAX as usize;
-/// Words after the last cell (see [`CellGrid::slots_after`]).
-const PADDING: usize = 9;
 
 /// Cells of the periodic box and the disks in each.
 #[derive(Clone, Debug, serde::Serialize, serde::Deserialize)]
@@ -26,9 +24,7 @@ pub struct CellGrid {
     /// edge of column/row `c`, and the box side last (`per_side + 1`
     /// values, a table so that a crossing time needs no conversion).
     edges: Vec<f64>,
-    /// `per_side² × (1 + capacity)` words: a count, then the disk indices;
-    /// then [`PADDING`] words, so that a cell's slots can be read in
-    /// blocks of `capacity` from any of its slots.
+    /// `per_side² × (1 + capacity)` words: a count, then the disk indices.
     slots: Vec<u32>,
 }
 
@@ -64,7 +60,7 @@ impl CellGrid {
                     }
                 })
                 .collect(),
-            slots: vec![0; per_side * per_side * (1 + capacity) + PADDING],
+            slots: vec![0; per_side * per_side * (1 + capacity)],
         }
     }
 
@@ -148,16 +144,6 @@ impl CellGrid {
         )
     }
 
-    /// `capacity` words from the slot after `slot` of cell `c` on: the
-    /// members after it, then leftovers and the words of the cells that
-    /// follow (never read as members). For copying a cell's members but one
-    /// without a loop whose length varies.
-    #[inline]
-    pub fn slots_after(&self, c: usize, slot: usize) -> &[u32] {
-        let from = c * (1 + self.capacity) + 2 + slot;
-        &self.slots[from..from + self.capacity]
-    }
-
     /// Adds disk `i` to cell `c` and returns its slot there. Panics if the
     /// cell is full, which only disks overlapping by more than 10% of a
     /// diameter can cause.
@@ -232,7 +218,6 @@ mod tests {
         // the last member takes the removed one's slot
         assert_eq!(g.remove(c, 0), 9);
         assert_eq!(g.members(c), &[9, 7]);
-        assert_eq!(&g.slots_after(c, 0)[..1], &[7]);
         assert_eq!(g.remove(c, 1), 7);
         assert_eq!(g.members(c), &[9]);
         assert_eq!(g.neighbour(8, 1), (0, 10.0));

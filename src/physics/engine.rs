@@ -902,8 +902,7 @@ impl Simulation {
         let (mut pending, mut keys, mut payloads) = std::mem::take(&mut self.pending);
         pending.clear();
         for i in 0..self.disks.len() {
-            let d = self.disks[i];
-            let (crossing, axis) = self.next_crossing(&Mover::of(&d));
+            let (crossing, axis) = self.next_crossing(&Mover::of(&self.disks[i]));
             self.disks[i].crossing_axis = axis;
             pending.push(Prediction {
                 crossing,
@@ -1015,7 +1014,6 @@ fn prefetch<T>(p: *const T) {
 /// slots ([`CellGrid::capacity`] is 4 or 9 for cells under 4/3 diameters).
 const MAX_CANDIDATES: usize = 81;
 /// Candidate arrays are this long: nine whole cells, copied slot by slot.
-/// Candidate arrays are this long: nine whole cells, copied slot by slot.
 const SCRATCH_LEN: usize = MAX_CANDIDATES;
 
 /// Working space of one prediction, kept by the simulation so that it is
@@ -1050,6 +1048,7 @@ impl Scratch {
     fn add(&mut self, len: usize, cells: &CellGrid, c: usize, image: u8) -> usize {
         let (count, slots) = cells.slots(c);
         let n = len;
+        // Whole cells, all their slots at once (four: cells under √2 σ).
         if let Ok(four) = <&[u32; 4]>::try_from(slots) {
             self.disk[n..n + 4].copy_from_slice(four);
             self.image[n..n + 4].copy_from_slice(&[image; 4]);
