@@ -323,10 +323,14 @@ impl Simulation {
             .zip(velocities)
             .enumerate()
             .map(|(i, (p, v))| {
-                let pos = [
-                    p[0].rem_euclid(geometry.side),
-                    p[1].rem_euclid(geometry.side),
-                ];
+                // Into [0, L): `rem_euclid` of a tiny negative number rounds
+                // to L itself, which would put the disk on the far edge of
+                // cell 0.
+                let wrap = |x: f64| {
+                    let w = x.rem_euclid(geometry.side);
+                    if w < geometry.side { w } else { 0.0 }
+                };
+                let pos = [wrap(p[0]), wrap(p[1])];
                 let (cx, cy) = cells.locate(pos[0], pos[1]);
                 let slot = cells.insert(cells.index(cx, cy), i as u32);
                 Disk {
@@ -612,7 +616,9 @@ impl Simulation {
                 }
                 self.kick(self.next_kick)?;
             } else {
-                if t_event > t_stop {
+                // No event ever (every disk at rest, no driving): even
+                // `t_stop = ∞` is reached without one.
+                if t_event > t_stop || t_event == f64::INFINITY {
                     break;
                 }
                 self.time = t_event;
@@ -1175,6 +1181,35 @@ mod tests {
             v_r: 1.0,
         };
         Simulation::with_seed(g, &[[2.0, 5.0], [5.0, 5.0]], &[[v, 0.0], [-v, 0.0]], 1)
+    }
+
+    #[test]
+    fn positions_just_below_zero_wrap_into_the_box() {
+        let g = Geometry {
+            side: 10.0,
+            radius: 0.5,
+            mass: 1.0,
+            v_r: 1.0,
+        };
+        let s = Simulation::with_seed(g, &[[-1e-20, 5.0], [5.0, -1e-300]], &[[0.0; 2]; 2], 1);
+        for d in s.disks() {
+            assert!(
+                d.pos.iter().all(|&x| (0.0..10.0).contains(&x)),
+                "{:?}",
+                d.pos
+            );
+        }
+        assert_eq!(s.disks()[0].pos[0], 0.0);
+        // nine cells of 10/9 per side: y = 5 is in row 4
+        assert_eq!(s.disks()[0].cell(), (0, 4));
+    }
+
+    #[test]
+    fn a_gas_at_rest_reaches_any_time_without_events() {
+        let mut s = two_disks(0.0);
+        s.advance_to(f64::INFINITY).unwrap();
+        assert_eq!(s.tallies().counts, EventCounts::default());
+        assert_eq!(s.disks()[0].pos, [2.0, 5.0]);
     }
 
     #[test]
