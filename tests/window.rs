@@ -3,7 +3,7 @@
 //! the window showed and exits 0. Needs `Xvfb` (Debian package `xvfb`,
 //! which `.ci/run` installs); without it the test fails and says so.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
@@ -13,18 +13,53 @@ struct Xvfb {
 }
 
 impl Drop for Xvfb {
+    /// Asks the server to stop (SIGTERM), so that it removes its lock file
+    /// and socket; a server killed outright leaves them behind. Kills it if
+    /// it has not stopped within 5 s.
     fn drop(&mut self) {
+        // SAFETY: kill(2) on our own child's pid, which it still is: the
+        // child has not been waited for yet.
+        unsafe {
+            libc::kill(self.child.id() as libc::pid_t, libc::SIGTERM);
+        }
+        let deadline = Instant::now() + Duration::from_secs(5);
+        while Instant::now() < deadline {
+            if let Ok(Some(_)) = self.child.try_wait() {
+                return;
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
         let _ = self.child.kill();
         let _ = self.child.wait();
+    }
+}
+
+/// Whether X display `n` can be taken: no lock file and no socket, or a
+/// lock file naming a process that no longer runs (a server killed
+/// outright leaves its lock file and socket behind), whose two files are
+/// then removed, so that the new server's socket is known to be its own.
+fn display_free(n: u32) -> bool {
+    let (lock, socket) = (format!("/tmp/.X{n}-lock"), format!("/tmp/.X11-unix/X{n}"));
+    match std::fs::read_to_string(&lock) {
+        Ok(text) => {
+            let dead = text
+                .trim()
+                .parse::<u32>()
+                .is_ok_and(|pid| !Path::new(&format!("/proc/{pid}")).exists());
+            if dead {
+                let _ = std::fs::remove_file(&socket);
+                let _ = std::fs::remove_file(&lock);
+            }
+            dead && !Path::new(&socket).exists() && !Path::new(&lock).exists()
+        }
+        Err(_) => !Path::new(&socket).exists(),
     }
 }
 
 /// Starts Xvfb on the first free display from :90 on.
 fn xvfb() -> Xvfb {
     for n in 90..120 {
-        if std::path::Path::new(&format!("/tmp/.X11-unix/X{n}")).exists()
-            || std::path::Path::new(&format!("/tmp/.X{n}-lock")).exists()
-        {
+        if !display_free(n) {
             continue;
         }
         let mut child = Command::new("Xvfb")
@@ -45,7 +80,7 @@ fn xvfb() -> Xvfb {
         let socket = format!("/tmp/.X11-unix/X{n}");
         let deadline = Instant::now() + Duration::from_secs(10);
         while Instant::now() < deadline {
-            if std::path::Path::new(&socket).exists() {
+            if Path::new(&socket).exists() {
                 return Xvfb {
                     child,
                     display: format!(":{n}"),
