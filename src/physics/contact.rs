@@ -29,7 +29,7 @@ pub fn contact_time(dr: [f64; 2], dv: [f64; 2], sigma2: f64) -> f64 {
 /// likes to branch when `a` is expensive, and the branch predictor then
 /// guesses wrong half of the time.
 #[inline(always)]
-pub fn select(condition: bool, a: f64, b: f64) -> f64 {
+pub fn select<T>(condition: bool, a: T, b: T) -> T {
     std::hint::select_unpredictable(condition, a, b)
 }
 

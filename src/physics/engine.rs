@@ -1119,16 +1119,16 @@ impl Scratch {
             let tk = contact_time(dr, dv, sigma2);
             let better = tk < t;
             t = select(better, tk, t);
-            partner = std::hint::select_unpredictable(better, k, partner);
+            partner = select(better, k, partner);
         }
         // Without a branch on whether a candidate won (a coin toss): read
         // some disk's count either way, and keep `best`'s if none did.
         let found = partner != u32::MAX;
-        let events = disks[std::hint::select_unpredictable(found, partner, 0) as usize].events;
+        let events = disks[select(found, partner, 0) as usize].events;
         (
             t,
-            std::hint::select_unpredictable(found, partner, best.1),
-            std::hint::select_unpredictable(found, events, best.2),
+            select(found, partner, best.1),
+            select(found, events, best.2),
         )
     }
 }

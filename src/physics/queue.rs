@@ -67,15 +67,6 @@ pub struct Payload {
     pub partner_events: u32,
 }
 
-impl Payload {
-    /// No collision predicted.
-    pub const NONE: Payload = Payload {
-        collision: f64::INFINITY,
-        partner: u32::MAX,
-        partner_events: 0,
-    };
-}
-
 /// Each disk's next event time, earliest first, with its [`Payload`].
 ///
 /// Storage is one array of 32-bit words: a node of [`NODE_WORDS`] words
@@ -219,9 +210,15 @@ impl EventQueue {
         (&mut self.words[at..at + NODE_WORDS]).try_into().unwrap()
     }
 
+    /// The f64 stored as two words, low word first.
+    #[inline(always)]
+    fn join(low: u32, high: u32) -> f64 {
+        f64::from_bits(u64::from(low) | (u64::from(high) << 32))
+    }
+
     #[inline(always)]
     fn read_f64(&self, at: usize) -> f64 {
-        f64::from_bits(u64::from(self.words[at]) | (u64::from(self.words[at + 1]) << 32))
+        Self::join(self.words[at], self.words[at + 1])
     }
 
     #[inline(always)]
@@ -284,8 +281,7 @@ impl EventQueue {
                 while k != end {
                     let node = self.node(k);
                     touch(k as usize, node[PARTNER]);
-                    let t =
-                        f64::from_bits(u64::from(node[TIME]) | (u64::from(node[TIME + 1]) << 32));
+                    let t = Self::join(node[TIME], node[TIME + 1]);
                     if t < best.0 {
                         best = (t, k);
                     }
@@ -315,10 +311,19 @@ impl EventQueue {
         self.link(i as u32, t);
     }
 
-    /// Whether time `t` belongs to the far list in the current year.
+    /// The list of finite time `t` in the current year: its bucket, or `B`
+    /// (the far list) past the year. One monotone map for linking and
+    /// unlinking: the current bucket takes everything up to its end.
     #[inline(always)]
-    fn is_far(&self, t: f64) -> bool {
-        (t - self.base) * self.inv_width >= self.buckets as u32 as f64
+    fn bucket(&self, t: f64) -> usize {
+        let x = (t - self.base) * self.inv_width;
+        // Bucket numbers fit in 32 bits (`B ≤ 2²⁸`), whose conversions to
+        // and from f64 are one instruction each, unlike 64-bit ones.
+        if x < (self.current + 1) as u32 as f64 {
+            self.current
+        } else {
+            x.min(self.buckets as u32 as f64) as u32 as usize
+        }
     }
 
     /// Takes disk `i`'s node out of its list.
@@ -332,7 +337,7 @@ impl EventQueue {
         let time = self.time(i as usize);
         self.words[prev as usize] = next;
         self.node_mut(next)[PREV] = prev;
-        self.in_buckets -= !self.is_far(time) as usize;
+        self.in_buckets -= (self.bucket(time) != self.buckets) as usize;
         self.node_mut(i)[PREV] = UNQUEUED;
     }
 
@@ -344,16 +349,7 @@ impl EventQueue {
             self.words[Self::word(i, PREV)] = UNQUEUED;
             return;
         }
-        // The same monotone map as `is_far`: the current bucket takes
-        // everything up to its end, the far list everything past the year.
-        let x = (t - self.base) * self.inv_width;
-        // Bucket numbers fit in 32 bits (`B ≤ 2²⁸`), whose conversions to
-        // and from f64 are one instruction each, unlike 64-bit ones.
-        let bucket = if x < (self.current + 1) as u32 as f64 {
-            self.current
-        } else {
-            x.min(self.buckets as u32 as f64) as u32 as usize
-        };
+        let bucket = self.bucket(t);
         let head = self.head(bucket);
         let next = self.words[head];
         self.words[head] = i;
