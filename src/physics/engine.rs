@@ -762,9 +762,17 @@ impl Simulation {
             shifts[image][other] = side_shift;
             len = scratch.add(len, &self.cells, self.cells.index(c[0], c[1]), image as u8);
         }
-        let best =
+        let (delay, partner, partner_events, found) =
             scratch.earliest::<true>(len, &self.disks, &me, &shifts, self.time, self.sigma2, best);
-        self.store(i, &me, best);
+        // The kept contact keeps its time exactly: `now + (t − now)` can be
+        // an ulp off `t`.
+        let collision = select(found, self.time + delay, p.collision);
+        let p = Payload {
+            collision,
+            partner,
+            partner_events,
+        };
+        self.store(i, &me, p);
     }
 
     /// One driving event at time `t`.
@@ -857,28 +865,28 @@ impl Simulation {
         len = scratch.remove(len, own + me.slot as usize);
         let (disks, now, sigma2) = (&self.disks, self.time, self.sigma2);
         // Away from the box's edges no candidate needs a shift.
-        let best = if cx.wrapping_sub(1) < k - 2 && cy.wrapping_sub(1) < k - 2 {
-            scratch.earliest::<false>(len, disks, &me, &shifts, now, sigma2, none)
-        } else {
-            scratch.earliest::<true>(len, disks, &me, &shifts, now, sigma2, none)
+        let (delay, partner, partner_events, _) =
+            if cx.wrapping_sub(1) < k - 2 && cy.wrapping_sub(1) < k - 2 {
+                scratch.earliest::<false>(len, disks, &me, &shifts, now, sigma2, none)
+            } else {
+                scratch.earliest::<true>(len, disks, &me, &shifts, now, sigma2, none)
+            };
+        let p = Payload {
+            collision: now + delay,
+            partner,
+            partner_events,
         };
-        self.store(i, &me, best);
+        self.store(i, &me, p);
     }
 
-    /// Stores disk `i`'s best collision `(delay, partner, partner's event
-    /// count)` and its next crossing, and updates the queue.
+    /// Stores disk `i`'s best collision `p` and its next crossing, and
+    /// updates the queue.
     #[inline]
-    fn store(&mut self, i: usize, me: &Mover, best: (f64, u32, u32)) {
-        let now = self.time;
+    fn store(&mut self, i: usize, me: &Mover, p: Payload) {
         let (crossing, axis) = self.next_crossing(me);
-        // No branch on whether a collision was found: without one, `best`
-        // is `(∞, u32::MAX, 0)`, [`Prediction::NONE`]'s collision fields.
-        debug_assert!(best.0.is_finite() || (best.1, best.2) == (u32::MAX, 0));
-        let p = Payload {
-            collision: now + best.0,
-            partner: best.1,
-            partner_events: best.2,
-        };
+        // No branch on whether a collision was found: without one, `p` is
+        // `(∞, u32::MAX, 0)`, [`Prediction::NONE`]'s collision fields.
+        debug_assert!(p.collision.is_finite() || (p.partner, p.partner_events) == (u32::MAX, 0));
         self.disks[i].crossing_axis = axis;
         self.queue.update(i, p.collision.min(crossing), &p);
     }
@@ -1078,7 +1086,7 @@ impl Scratch {
     /// The earliest contact of disk `me` (at the present `now`) with the
     /// gathered candidates, whose positions are shifted by `shifts[image]`
     /// (m; not at all unless `SHIFTED`), if earlier than `best`: `(delay,
-    /// partner, partner's events)`.
+    /// partner, partner's events, whether a candidate beat `best`)`.
     /// Ties go to the candidate first in the list (exact ties of contact
     /// times do not happen in practice). The disk itself, if among the
     /// candidates, has `dr = dv = 0` and so never contacts.
@@ -1096,7 +1104,7 @@ impl Scratch {
         now: f64,
         sigma2: f64,
         best: (f64, u32, u32),
-    ) -> (f64, u32, u32) {
+    ) -> (f64, u32, u32, bool) {
         let (mut t, mut partner) = (best.0, u32::MAX);
         for (&k, &image) in self.disk[..len].iter().zip(&self.image) {
             let o = &disks[k as usize];
@@ -1129,6 +1137,7 @@ impl Scratch {
             t,
             select(found, partner, best.1),
             select(found, events, best.2),
+            found,
         )
     }
 }
@@ -1224,6 +1233,46 @@ mod tests {
         let p = s.positions();
         assert!((p[0][0] - 2.5).abs() < 1e-12, "{:?}", p);
         assert!((p[1][0] - 4.5).abs() < 1e-12, "{:?}", p);
+    }
+
+    #[test]
+    fn a_crossing_keeps_the_predicted_collision_time_bit_for_bit() {
+        // Two disks in neighbouring cells (side 10/9 m) close a gap of 1 m
+        // along x, touching at t = 1/(2v), while both drift up at the same
+        // speed and cross into the next row of cells at t = 0.056/v. The
+        // crossings find nothing new, so the collision time predicted at
+        // the start must come through them unrounded (subtracting and
+        // adding the crossing time would move it by an ulp).
+        let g = Geometry {
+            side: 10.0,
+            radius: 0.5,
+            mass: 1.0,
+            v_r: 1.0,
+        };
+        let mut drifted = 0;
+        for v in [0.3, 4.239, 0.7, 3.389, 1.3, 2.617, 0.11, 2.159, 1.644] {
+            let positions = [[1.2, 5.5], [3.2, 5.5]];
+            let mut s = Simulation::with_seed(g, &positions, &[[v, v], [-v, v]], 1);
+            let predicted = [s.queue.payload(0).collision, s.queue.payload(1).collision];
+            assert_eq!(predicted[0], predicted[1], "v = {v}");
+            assert!((predicted[0] * 2.0 * v - 1.0).abs() < 1e-12, "v = {v}");
+            s.advance_to(0.4 / v).unwrap();
+            assert_eq!(s.tallies().counts.cell_crossings, 2, "v = {v}");
+            assert_eq!(s.tallies().counts.collisions, 0, "v = {v}");
+            // The crossing time as the engine computes it.
+            let crossing = (5.0 * (10.0 / 9.0) - 5.5) / v;
+            drifted += (crossing + (predicted[0] - crossing) != predicted[0]) as usize;
+            for (i, t) in predicted.into_iter().enumerate() {
+                assert_eq!(
+                    s.queue.payload(i).collision.to_bits(),
+                    t.to_bits(),
+                    "v = {v}, disk {i}"
+                );
+            }
+        }
+        // The test can fail: for some of these speeds the round trip
+        // through the crossing time does change the collision time.
+        assert!(drifted > 0);
     }
 
     #[test]
