@@ -224,3 +224,35 @@ fn presets_lists_the_papers_scenes() {
         assert!(out.contains(name), "{out}");
     }
 }
+
+#[test]
+fn bench_repeats_report_the_fastest_and_the_median_of_the_same_events() {
+    let o = granular_gas(&[
+        "bench",
+        "--scene",
+        "elastic-1089",
+        "--collisions",
+        "30000",
+        "--repeat",
+        "3",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let r = &v[0];
+    assert_eq!(r["scene"], "elastic-1089");
+    assert_eq!(r["repeats"], 3);
+    let fastest = r["ns_per_collision"].as_f64().unwrap();
+    let median = r["ns_per_collision_median"].as_f64().unwrap();
+    assert!(fastest > 0.0 && fastest <= median, "{fastest} {median}");
+    // The elastic gas at nu = 0.34: every collision is one pair, and the
+    // counts add up.
+    let collisions = r["collisions"].as_u64().unwrap();
+    assert!(collisions >= 30000);
+    assert_eq!(r["events"]["collisions"].as_u64().unwrap(), collisions);
+    assert_eq!(r["events"]["kicks"].as_u64().unwrap(), 0);
+
+    let o = granular_gas(&["bench", "--repeat", "0"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--repeat"), "{}", stderr(&o));
+}

@@ -22,6 +22,11 @@ pub struct BenchArgs {
     /// A short run (200000 collisions per scene) to check that the bench works
     #[arg(long)]
     quick: bool,
+    /// Time each scene this many times (the same events each time) and
+    /// report the fastest run, with the median beside it: on a shared
+    /// machine the fastest is the least disturbed
+    #[arg(long, value_name = "K", default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=100))]
+    repeat: u32,
     /// Print the results as JSON
     #[arg(long)]
     json: bool,
@@ -131,6 +136,10 @@ struct SceneResult {
     wall_s: f64,
     collisions_per_s: f64,
     ns_per_collision: f64,
+    /// Runs timed, and the median of their ns per collision (the fields
+    /// above are the fastest run's).
+    repeats: u32,
+    ns_per_collision_median: f64,
     /// Per collision: cell crossings, stale predictions, kicks × N (disks kicked).
     crossings_per_collision: f64,
     stale_per_collision: f64,
@@ -215,8 +224,31 @@ fn measure(scene: &Scene, target: u64) -> Result<SceneResult, Failure> {
         crossings_per_collision: events.cell_crossings as f64 / c,
         stale_per_collision: events.stale as f64 / c,
         kicked_disks_per_collision: (events.kicks as f64 * params.n as f64) / c,
+        repeats: 1,
+        ns_per_collision_median: wall_s * 1e9 / c,
         events,
     })
+}
+
+/// The fastest of `runs` (at least one, of the same events), with the
+/// median of all of them.
+fn fastest(mut runs: Vec<SceneResult>) -> SceneResult {
+    assert!(
+        runs.iter().all(|r| r.events == runs[0].events),
+        "repeated runs of {} differ in their events: the engine is not deterministic",
+        runs[0].scene
+    );
+    runs.sort_by(|a, b| a.wall_s.total_cmp(&b.wall_s));
+    let k = runs.len();
+    let median = if k % 2 == 1 {
+        runs[k / 2].ns_per_collision
+    } else {
+        0.5 * (runs[k / 2 - 1].ns_per_collision + runs[k / 2].ns_per_collision)
+    };
+    let mut best = runs.swap_remove(0);
+    best.repeats = k as u32;
+    best.ns_per_collision_median = median;
+    best
 }
 
 /// Advances until `target` more collisions have happened, in steps sized
@@ -273,29 +305,34 @@ pub fn bench(a: &BenchArgs) -> Result<(), Failure> {
     let mut results = Vec::new();
     if !a.json {
         println!(
-            "{:<16}{:>8}{:>12}{:>10}{:>14}{:>10}{:>10}{:>8}{:>10}",
+            "{:<16}{:>8}{:>12}{:>10}{:>14}{:>10}{:>10}{:>10}{:>8}{:>10}",
             "scene",
             "N",
             "collisions",
             "wall s",
             "collisions/s",
             "ns/coll",
+            "median",
             "cross/c",
             "stale/c",
             "kicked/c"
         );
     }
     for s in chosen {
-        let r = measure(s, target)?;
+        let runs = (0..a.repeat)
+            .map(|_| measure(s, target))
+            .collect::<Result<Vec<_>, _>>()?;
+        let r = fastest(runs);
         if !a.json {
             println!(
-                "{:<16}{:>8}{:>12}{:>10.2}{:>14.3e}{:>10.1}{:>10.3}{:>8.3}{:>10.3}",
+                "{:<16}{:>8}{:>12}{:>10.2}{:>14.3e}{:>10.1}{:>10.1}{:>10.3}{:>8.3}{:>10.3}",
                 r.scene,
                 r.n,
                 r.collisions,
                 r.wall_s,
                 r.collisions_per_s,
                 r.ns_per_collision,
+                r.ns_per_collision_median,
                 r.crossings_per_collision,
                 r.stale_per_collision,
                 r.kicked_disks_per_collision
