@@ -52,7 +52,6 @@ use thiserror::Error;
 use super::cells::CellGrid;
 use super::contact::{collide, contact_time, select};
 use super::driving::Driving;
-use super::prefetch::prefetch;
 use super::queue::{EventQueue, Payload};
 use super::theory::MeanField;
 
@@ -156,18 +155,6 @@ impl Prediction {
     fn key(&self) -> f64 {
         self.collision.min(self.crossing)
     }
-}
-
-/// A disk's prediction as the queue stores it.
-#[derive(Clone, Copy, Debug)]
-struct Stored {
-    /// The best collision.
-    payload: Payload,
-    /// The queue key: the earlier of the collision and the next crossing,
-    /// s.
-    key: f64,
-    /// Axis of the next crossing.
-    axis: u8,
 }
 
 /// Counts of everything the engine did.
@@ -717,15 +704,8 @@ impl Simulation {
             self.tallies.max_overlap = overlap;
         }
         self.tallies.counts.collisions += 1;
-        // Both predictions first, then both queue updates: the list head
-        // each update reads is then asked for while the other disk
-        // predicts (at large N it comes from far in the memory hierarchy).
-        let a = self.full_prediction(i);
-        self.queue.prefetch_list(a.key);
-        let b = self.full_prediction(j);
-        self.queue.prefetch_list(b.key);
-        self.store(i, a);
-        self.store(j, b);
+        self.predict(i);
+        self.predict(j);
     }
 
     /// Disk `i` leaves its cell at the present.
@@ -792,8 +772,7 @@ impl Simulation {
             partner,
             partner_events,
         };
-        let s = self.stored(&me, p);
-        self.store(i, s);
+        self.store(i, &me, p);
     }
 
     /// One driving event at time `t`.
@@ -846,16 +825,7 @@ impl Simulation {
     }
 
     /// Full prediction for disk `i` (at the present) against its 3×3 cells.
-    #[inline]
     fn predict(&mut self, i: usize) {
-        let prediction = self.full_prediction(i);
-        self.store(i, prediction);
-    }
-
-    /// Disk `i`'s best collision (at the present, against its 3×3 cells)
-    /// and its next crossing, not yet stored.
-    #[inline(always)]
-    fn full_prediction(&mut self, i: usize) -> Stored {
         let me = Mover::of(&self.disks[i]);
         let (cx, cy) = me.cell();
         let k = self.cells.per_side();
@@ -906,29 +876,19 @@ impl Simulation {
             partner,
             partner_events,
         };
-        self.stored(&me, p)
+        self.store(i, &me, p);
     }
 
-    /// What [`Simulation::store`] puts in the queue for a disk `me` whose
-    /// best collision is `p`: that and its next crossing.
-    #[inline(always)]
-    fn stored(&self, me: &Mover, p: Payload) -> Stored {
+    /// Stores disk `i`'s best collision `p` and its next crossing, and
+    /// updates the queue.
+    #[inline]
+    fn store(&mut self, i: usize, me: &Mover, p: Payload) {
         let (crossing, axis) = self.next_crossing(me);
         // No branch on whether a collision was found: without one, `p` is
         // `(∞, u32::MAX, 0)`, [`Prediction::NONE`]'s collision fields.
         debug_assert!(p.collision.is_finite() || (p.partner, p.partner_events) == (u32::MAX, 0));
-        Stored {
-            payload: p,
-            key: p.collision.min(crossing),
-            axis,
-        }
-    }
-
-    /// Stores disk `i`'s prediction and updates the queue.
-    #[inline]
-    fn store(&mut self, i: usize, s: Stored) {
-        self.disks[i].crossing_axis = s.axis;
-        self.queue.update(i, s.key, &s.payload);
+        self.disks[i].crossing_axis = axis;
+        self.queue.update(i, p.collision.min(crossing), &p);
     }
 
     /// Absolute time and axis of the next cell crossing of a disk at the
@@ -1048,6 +1008,20 @@ impl Simulation {
         }
         Ok(())
     }
+}
+
+/// Asks the processor to bring the line holding `*p` into its caches: a
+/// hint that reads nothing and never faults (no effect off x86-64).
+#[inline(always)]
+fn prefetch<T>(p: *const T) {
+    // SAFETY: a prefetch reads no memory and cannot fault, whatever the
+    // address; SSE is part of every x86-64 processor.
+    #[cfg(target_arch = "x86_64")]
+    unsafe {
+        core::arch::x86_64::_mm_prefetch::<{ core::arch::x86_64::_MM_HINT_T0 }>(p.cast())
+    };
+    #[cfg(not(target_arch = "x86_64"))]
+    let _ = p;
 }
 
 /// Most candidates of a 3×3 neighbourhood: nine cells of at most nine

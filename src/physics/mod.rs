@@ -8,7 +8,6 @@ pub mod driving;
 pub mod engine;
 pub mod initial;
 pub mod params;
-mod prefetch;
 pub mod queue;
 pub mod soft_disks;
 pub mod theory;

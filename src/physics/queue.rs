@@ -33,8 +33,6 @@
 //! years, when every bucket is empty. Ties go to the first disk in the
 //! bucket's list; the same updates give the same order.
 
-use super::prefetch::prefetch;
-
 /// Target number of events per bucket.
 const PER_BUCKET: f64 = 2.0;
 /// Buckets per disk (rounded up to a power of two).
@@ -298,14 +296,6 @@ impl EventQueue {
                 return (f64::INFINITY, 0);
             }
         }
-    }
-
-    /// Asks the processor for the head of the list that time `t` (s) would
-    /// be linked into now: a hint, read nothing.
-    #[inline(always)]
-    pub fn prefetch_list(&self, t: f64) {
-        let head = self.head(self.bucket(t));
-        prefetch(self.words.as_ptr().wrapping_add(head));
     }
 
     /// Sets disk `i`'s next event to time `t` (s, not before the last
