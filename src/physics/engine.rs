@@ -16,7 +16,9 @@
 //!   neighbour that kept its velocity contacts the disk later.
 //! - **Cell list** ([`CellGrid`]) with cells of at least one diameter: a full
 //!   prediction scans 3×3 cells, the disk itself left out (it knows its
-//!   slot in its cell); after a cell crossing only the three cells that
+//!   slot in its cell); the two disks of a collision predict together, in
+//!   one pass over the 3×3 to 4×4 cells around both, each candidate's two
+//!   contact times computed side by side; after a cell crossing only the three cells that
 //!   came into reach are scanned, since the disk's velocity did not change,
 //!   and against the stored best even when that is stale (its time is
 //!   still the bound above).
@@ -704,8 +706,97 @@ impl Simulation {
             self.tallies.max_overlap = overlap;
         }
         self.tallies.counts.collisions += 1;
-        self.predict(i);
-        self.predict(j);
+        self.predict_partners(i, j);
+    }
+
+    /// Full predictions for the two disks `i` and `j` of a collision (at
+    /// the present), in one pass over the cells around both: the block of
+    /// 3×3, 3×4 or 4×4 cells that covers both disks' 3×3 blocks is
+    /// gathered once, and each candidate's contact times with both disks
+    /// are computed side by side (two lanes of the same arithmetic).
+    /// Candidates outside a disk's own 3×3 block cannot touch it before
+    /// it crosses a cell, but their contacts are real ones, so taking the
+    /// earliest over more disks keeps every prediction valid. The two
+    /// disks need no removal: a disk with itself has `dr = dv = 0`, and
+    /// the pair just collided and is separating, so neither contacts.
+    fn predict_partners(&mut self, i: usize, j: usize) {
+        let k = self.cells.per_side();
+        // In boxes under five cells wide the block would hold a cell twice.
+        if k < 5 {
+            self.predict(i);
+            self.predict(j);
+            return;
+        }
+        let (mi, mj) = (Mover::of(&self.disks[i]), Mover::of(&self.disks[j]));
+        let l = self.geometry.side;
+        // j's cell relative to i's, in −1..=1 per axis (periodic), and the
+        // shift that brings j next to i when that offset wraps.
+        let offset = |a: u16, b: u16| -> (isize, f64) {
+            let d = b as isize - a as isize;
+            if d > 1 {
+                (d - k as isize, -l)
+            } else if d < -1 {
+                (d + k as isize, l)
+            } else {
+                (d, 0.0)
+            }
+        };
+        let (dx, jsx) = offset(mi.cell[0], mj.cell[0]);
+        let (dy, jsy) = offset(mi.cell[1], mj.cell[1]);
+        let (cx, cy) = mi.cell();
+        // The block's columns and rows relative to i's cell.
+        let (x0, x1) = (dx.min(0) - 1, dx.max(0) + 1);
+        let (y0, y1) = (dy.min(0) - 1, dy.max(0) + 1);
+        let scratch = &mut self.scratch;
+        let mut len = 0;
+        let interior = cx >= 2 && cy >= 2 && cx + 2 < k && cy + 2 < k;
+        let (disks, now, sigma2) = (&self.disks, self.time, self.sigma2);
+        let (a, b) = if interior {
+            let corner = self
+                .cells
+                .index((cx as isize + x0) as usize, (cy as isize + y0) as usize);
+            let width = (x1 - x0 + 1) as usize;
+            for row in 0..(y1 - y0 + 1) as usize {
+                for col in 0..width {
+                    len = scratch.add(len, &self.cells, corner + row * k + col, 0);
+                }
+            }
+            scratch.earliest_pair::<false>(
+                len,
+                disks,
+                &mi,
+                &mj,
+                [0.0; 2],
+                &[[0.0; 2]; 16],
+                now,
+                sigma2,
+            )
+        } else {
+            let mut shifts = [[0.0; 2]; 16];
+            let mut image = 0;
+            for oy in y0..=y1 {
+                let (ny, sy) = wrap(cy as isize + oy, k, l);
+                for ox in x0..=x1 {
+                    let (nx, sx) = wrap(cx as isize + ox, k, l);
+                    shifts[image] = [sx, sy];
+                    len = scratch.add(len, &self.cells, self.cells.index(nx, ny), image as u8);
+                    image += 1;
+                }
+            }
+            scratch.earliest_pair::<true>(len, disks, &mi, &mj, [jsx, jsy], &shifts, now, sigma2)
+        };
+        let pa = Payload {
+            collision: now + a.0,
+            partner: a.1,
+            partner_events: a.2,
+        };
+        let pb = Payload {
+            collision: now + b.0,
+            partner: b.1,
+            partner_events: b.2,
+        };
+        self.store(i, &mi, pa);
+        self.store(j, &mj, pb);
     }
 
     /// Disk `i` leaves its cell at the present.
@@ -1027,8 +1118,9 @@ fn prefetch<T>(p: *const T) {
 /// Most candidates of a 3×3 neighbourhood: nine cells of at most nine
 /// slots ([`CellGrid::capacity`] is 4 or 9 for cells under 4/3 diameters).
 const MAX_CANDIDATES: usize = 81;
-/// Candidate arrays are this long: nine whole cells, copied slot by slot.
-const SCRATCH_LEN: usize = MAX_CANDIDATES;
+/// Candidate arrays are this long: the 4×4 cells around two colliding
+/// disks in diagonal cells, copied whole.
+const SCRATCH_LEN: usize = 16 * 9;
 
 /// Working space of one prediction, kept by the simulation so that it is
 /// never zero-filled or allocated in the event loop.
@@ -1139,6 +1231,75 @@ impl Scratch {
             select(found, events, best.2),
             found,
         )
+    }
+
+    /// [`Scratch::earliest`] for two disks at once, `a` and `b` (both at
+    /// the present; `b` shifted by `b_shift` into `a`'s frame), with no
+    /// earlier bound: `(delay, partner, partner's events)` for each. The
+    /// two contact times of a candidate are the same arithmetic on two
+    /// lanes.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn earliest_pair<const SHIFTED: bool>(
+        &self,
+        len: usize,
+        disks: &[Disk],
+        a: &Mover,
+        b: &Mover,
+        b_shift: [f64; 2],
+        shifts: &[[f64; 2]; 16],
+        now: f64,
+        sigma2: f64,
+    ) -> ((f64, u32, u32), (f64, u32, u32)) {
+        let mut t = [f64::INFINITY; 2];
+        let mut partner = [u32::MAX; 2];
+        let me = [a, b];
+        let base = if SHIFTED {
+            [a.pos, [b.pos[0] + b_shift[0], b.pos[1] + b_shift[1]]]
+        } else {
+            [a.pos, b.pos]
+        };
+        for (&k, &image) in self.disk[..len].iter().zip(&self.image) {
+            let o = &disks[k as usize];
+            let dt = now - o.t;
+            let p = if SHIFTED {
+                let shift = shifts[image as usize];
+                [
+                    o.pos[0] + o.vel[0] * dt + shift[0],
+                    o.pos[1] + o.vel[1] * dt + shift[1],
+                ]
+            } else {
+                [o.pos[0] + o.vel[0] * dt, o.pos[1] + o.vel[1] * dt]
+            };
+            for lane in 0..2 {
+                let dr = [p[0] - base[lane][0], p[1] - base[lane][1]];
+                let dv = [o.vel[0] - me[lane].vel[0], o.vel[1] - me[lane].vel[1]];
+                let tk = contact_time(dr, dv, sigma2);
+                let better = tk < t[lane];
+                t[lane] = select(better, tk, t[lane]);
+                partner[lane] = select(better, k, partner[lane]);
+            }
+        }
+        let result = |lane: usize| {
+            let found = partner[lane] != u32::MAX;
+            let events = disks[select(found, partner[lane], 0) as usize].events;
+            (t[lane], partner[lane], select(found, events, 0))
+        };
+        (result(0), result(1))
+    }
+}
+
+/// Column or row `c` (any integer) wrapped into `0..k`, with the shift (m)
+/// that brings a position in it next to the unwrapped one (box side `l`).
+#[inline(always)]
+fn wrap(c: isize, k: usize, l: f64) -> (usize, f64) {
+    let k = k as isize;
+    if c < 0 {
+        ((c + k) as usize, -l)
+    } else if c >= k {
+        ((c - k) as usize, l)
+    } else {
+        (c as usize, 0.0)
     }
 }
 
