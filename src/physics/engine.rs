@@ -987,16 +987,19 @@ impl Simulation {
     #[inline(always)]
     fn next_crossing(&self, d: &Mover) -> (f64, u8) {
         let (cx, cy) = d.cell();
-        // Branch-free: the signs of the velocity are unpredictable.
-        let along = |c: usize, x: f64, v: f64| -> f64 {
-            let (lo, hi) = self.cells.bounds(c);
-            let forward = v > 0.0;
-            let wall = select(forward, hi, lo);
-            let t = ((wall - x) / v).max(0.0);
-            select(v != 0.0, t, f64::INFINITY)
-        };
-        let tx = along(cx, d.pos[0], d.vel[0]);
-        let ty = along(cy, d.pos[1], d.vel[1]);
+        // Branch-free (the signs of the velocity are unpredictable), and
+        // both axes as one pair of lanes: one division for the two.
+        let (x, y) = (self.cells.bounds(cx), self.cells.bounds(cy));
+        let wall = [
+            select(d.vel[0] > 0.0, x.1, x.0),
+            select(d.vel[1] > 0.0, y.1, y.0),
+        ];
+        let t = [
+            ((wall[0] - d.pos[0]) / d.vel[0]).max(0.0),
+            ((wall[1] - d.pos[1]) / d.vel[1]).max(0.0),
+        ];
+        let tx = select(d.vel[0] != 0.0, t[0], f64::INFINITY);
+        let ty = select(d.vel[1] != 0.0, t[1], f64::INFINITY);
         (self.time + tx.min(ty), (ty < tx) as u8)
     }
 
