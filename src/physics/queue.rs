@@ -337,7 +337,10 @@ impl EventQueue {
         let time = self.time(i as usize);
         self.words[prev as usize] = next;
         self.node_mut(next)[PREV] = prev;
-        self.in_buckets -= (self.bucket(time) != self.buckets) as usize;
+        // In the far list exactly when `bucket(time)` is `B`: its `x` at or
+        // past `B` (then also past the current bucket).
+        let far = (time - self.base) * self.inv_width >= self.buckets as u32 as f64;
+        self.in_buckets -= (!far) as usize;
         self.node_mut(i)[PREV] = UNQUEUED;
     }
 
