@@ -18,10 +18,10 @@
 //!   prediction scans 3×3 cells, the disk itself left out (it knows its
 //!   slot in its cell); the two disks of a collision predict together, in
 //!   one pass over the 3×3 to 4×4 cells around both, each candidate's two
-//!   contact times computed side by side; after a cell crossing only the three cells that
-//!   came into reach are scanned, since the disk's velocity did not change,
-//!   and against the stored best even when that is stale (its time is
-//!   still the bound above).
+//!   contact times computed side by side; after a cell crossing only the
+//!   three cells that came into reach are scanned, since the disk's
+//!   velocity did not change, and against the stored best even when that
+//!   is stale (its time is still the bound above).
 //! - **Kicks** bring every disk to the present, change all velocities, and
 //!   predict everything again with a half stencil (each pair once).
 //! - **Memory**: a disk is one 64-byte cache line; the loop prefetches the
@@ -32,8 +32,11 @@
 //!   need, so that loads right after an event's stores are forwarded from
 //!   them (docs/performance.md has the measurements).
 //!
-//! Why no collision is missed: a disk's prediction is the minimum over all
-//! disks within reach of its cell neighbourhood, valid until either partner
+//! Why no collision is missed: a disk's prediction is at most the minimum
+//! over all disks within reach of its cell neighbourhood (after a
+//! collision the two disks take it over a larger block, and leave each
+//! other out: they cannot touch again before one of them changes
+//! velocity), a real contact, valid until either partner
 //! changes velocity (then the changed disk predicts against all its
 //! neighbours, this one included) or leaves the neighbourhood (then the
 //! crossing disk scans the cells that came into reach). So every contact
@@ -715,13 +718,17 @@ impl Simulation {
     /// gathered once, and each candidate's contact times with both disks
     /// are computed side by side (two lanes of the same arithmetic).
     /// Candidates outside a disk's own 3×3 block cannot touch it before
-    /// it crosses a cell, but their contacts are real ones, so taking the
-    /// earliest over more disks keeps every prediction valid. The two
-    /// disks need no removal: a disk with itself has `dr = dv = 0`, and
-    /// the pair just collided and is separating, so neither contacts.
+    /// one of the two crosses a cell, but their contacts are real ones, so
+    /// taking the earliest over more disks keeps every prediction valid.
+    /// A disk with itself has `dr = dv = 0` and never contacts; the two
+    /// disks are left out of each other's lane: after their collision they
+    /// cannot touch again in free flight, but round-off (restitution 0, or
+    /// a graze in which [`collide`] exchanged nothing) could give them a
+    /// contact at once, again and again, with the clock standing still.
     fn predict_partners(&mut self, i: usize, j: usize) {
         let k = self.cells.per_side();
-        // In boxes under five cells wide the block would hold a cell twice.
+        // In boxes under five cells wide the block could hold a cell twice
+        // and reach another image of the partner: one disk at a time.
         if k < 5 {
             self.predict(i);
             self.predict(j);
@@ -766,6 +773,7 @@ impl Simulation {
                 disks,
                 &mi,
                 &mj,
+                [i as u32, j as u32],
                 [0.0; 2],
                 &[[0.0; 2]; 16],
                 now,
@@ -783,7 +791,17 @@ impl Simulation {
                     image += 1;
                 }
             }
-            scratch.earliest_pair::<true>(len, disks, &mi, &mj, [jsx, jsy], &shifts, now, sigma2)
+            scratch.earliest_pair::<true>(
+                len,
+                disks,
+                &mi,
+                &mj,
+                [i as u32, j as u32],
+                [jsx, jsy],
+                &shifts,
+                now,
+                sigma2,
+            )
         };
         let pa = Payload {
             collision: now + a.0,
@@ -1236,11 +1254,12 @@ impl Scratch {
         )
     }
 
-    /// [`Scratch::earliest`] for two disks at once, `a` and `b` (both at
-    /// the present; `b` shifted by `b_shift` into `a`'s frame), with no
-    /// earlier bound: `(delay, partner, partner's events)` for each. The
-    /// two contact times of a candidate are the same arithmetic on two
-    /// lanes.
+    /// [`Scratch::earliest`] for two disks at once, `a` and `b` (disks
+    /// `pair[0]` and `pair[1]`, both at the present; `b` shifted by
+    /// `b_shift` into `a`'s frame), with no earlier bound and each left out
+    /// of the other's candidates: `(delay, partner, partner's events)` for
+    /// each. The two contact times of a candidate are the same arithmetic
+    /// on two lanes.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn earliest_pair<const SHIFTED: bool>(
@@ -1249,6 +1268,7 @@ impl Scratch {
         disks: &[Disk],
         a: &Mover,
         b: &Mover,
+        pair: [u32; 2],
         b_shift: [f64; 2],
         shifts: &[[f64; 2]; 16],
         now: f64,
@@ -1278,6 +1298,7 @@ impl Scratch {
                 let dr = [p[0] - base[lane][0], p[1] - base[lane][1]];
                 let dv = [o.vel[0] - me[lane].vel[0], o.vel[1] - me[lane].vel[1]];
                 let tk = contact_time(dr, dv, sigma2);
+                let tk = select(k == pair[1 - lane], f64::INFINITY, tk);
                 let better = tk < t[lane];
                 t[lane] = select(better, tk, t[lane]);
                 partner[lane] = select(better, k, partner[lane]);
@@ -1437,6 +1458,44 @@ mod tests {
         // The test can fail: for some of these speeds the round trip
         // through the crossing time does change the collision time.
         assert!(drifted > 0);
+    }
+
+    #[test]
+    fn a_fully_inelastic_pair_never_collides_again_at_once() {
+        // Restitution 0 without the TC model: after the collision the
+        // normal relative speed is zero up to round-off, of either sign, and
+        // the pair touches. It must not be predicted to collide again (at
+        // once, again and again, with the clock standing still): the two
+        // move on together and part tangentially.
+        let g = Geometry {
+            side: 10.0,
+            radius: 0.5,
+            mass: 1.0,
+            v_r: 1.0,
+        };
+        use rand::RngExt;
+        let mut rng = Pcg64Mcg::seed_from_u64(7);
+        let mut collided = 0;
+        for _ in 0..400 {
+            let angle: f64 = rng.random_range(-1.2..1.2);
+            let speed: f64 = rng.random_range(0.2..3.0);
+            let (sin, cos) = angle.sin_cos();
+            // Disk 1 at distance 2 along `angle` from disk 0, both closing
+            // in along x; they touch once.
+            let positions = [[4.0, 5.0], [4.0 + 2.0 * cos, 5.0 + 2.0 * sin]];
+            let velocities = [[speed, 0.3 * speed], [-speed, 0.3 * speed]];
+            let mut s = Simulation::with_seed(g, &positions, &velocities, 1);
+            s.set_restitution(0.0);
+            s.set_tc_duration(0.0);
+            s.advance_to(4.0 / speed).unwrap();
+            assert!(
+                s.tallies().counts.collisions <= 1,
+                "angle {angle}, speed {speed}: {} collisions",
+                s.tallies().counts.collisions
+            );
+            collided += s.tallies().counts.collisions;
+        }
+        assert!(collided > 100, "{collided} of 400 pairs collided");
     }
 
     #[test]
