@@ -758,6 +758,13 @@ impl Simulation {
         let mut len = 0;
         let interior = cx >= 2 && cy >= 2 && cx + 2 < k && cy + 2 < k;
         let (disks, now, sigma2) = (&self.disks, self.time, self.sigma2);
+        // Away from the edges j's shift is 0 (both disks are interior).
+        let pair = Pair {
+            a: &mi,
+            b: &mj,
+            ids: [i as u32, j as u32],
+            b_shift: [jsx, jsy],
+        };
         let (a, b) = if interior {
             let corner = self
                 .cells
@@ -768,17 +775,7 @@ impl Simulation {
                     len = scratch.add(len, &self.cells, corner + row * k + col, 0);
                 }
             }
-            scratch.earliest_pair::<false>(
-                len,
-                disks,
-                &mi,
-                &mj,
-                [i as u32, j as u32],
-                [0.0; 2],
-                &[[0.0; 2]; 16],
-                now,
-                sigma2,
-            )
+            scratch.earliest_pair::<false>(len, disks, &pair, &[[0.0; 2]; 16], now, sigma2)
         } else {
             let mut shifts = [[0.0; 2]; 16];
             let mut image = 0;
@@ -791,17 +788,7 @@ impl Simulation {
                     image += 1;
                 }
             }
-            scratch.earliest_pair::<true>(
-                len,
-                disks,
-                &mi,
-                &mj,
-                [i as u32, j as u32],
-                [jsx, jsy],
-                &shifts,
-                now,
-                sigma2,
-            )
+            scratch.earliest_pair::<true>(len, disks, &pair, &shifts, now, sigma2)
         };
         let pa = Payload {
             collision: now + a.0,
@@ -1254,26 +1241,22 @@ impl Scratch {
         )
     }
 
-    /// [`Scratch::earliest`] for two disks at once, `a` and `b` (disks
-    /// `pair[0]` and `pair[1]`, both at the present; `b` shifted by
-    /// `b_shift` into `a`'s frame), with no earlier bound and each left out
-    /// of the other's candidates: `(delay, partner, partner's events)` for
-    /// each. The two contact times of a candidate are the same arithmetic
-    /// on two lanes.
+    /// [`Scratch::earliest`] for the two disks of `pair` at once (both at
+    /// the present), with no earlier bound and each left out of the
+    /// other's candidates: `(delay, partner, partner's events)` for each.
+    /// The two contact times of a candidate are the same arithmetic on two
+    /// lanes. Without `SHIFTED`, `shifts` and `pair.b_shift` are not read.
     #[inline(always)]
-    #[allow(clippy::too_many_arguments)]
     fn earliest_pair<const SHIFTED: bool>(
         &self,
         len: usize,
         disks: &[Disk],
-        a: &Mover,
-        b: &Mover,
-        pair: [u32; 2],
-        b_shift: [f64; 2],
+        pair: &Pair,
         shifts: &[[f64; 2]; 16],
         now: f64,
         sigma2: f64,
     ) -> ((f64, u32, u32), (f64, u32, u32)) {
+        let (a, b, b_shift) = (pair.a, pair.b, pair.b_shift);
         let mut t = [f64::INFINITY; 2];
         let mut partner = [u32::MAX; 2];
         let me = [a, b];
@@ -1298,7 +1281,7 @@ impl Scratch {
                 let dr = [p[0] - base[lane][0], p[1] - base[lane][1]];
                 let dv = [o.vel[0] - me[lane].vel[0], o.vel[1] - me[lane].vel[1]];
                 let tk = contact_time(dr, dv, sigma2);
-                let tk = select(k == pair[1 - lane], f64::INFINITY, tk);
+                let tk = select(k == pair.ids[1 - lane], f64::INFINITY, tk);
                 let better = tk < t[lane];
                 t[lane] = select(better, tk, t[lane]);
                 partner[lane] = select(better, k, partner[lane]);
@@ -1311,6 +1294,18 @@ impl Scratch {
         };
         (result(0), result(1))
     }
+}
+
+/// The two disks of a collision, as [`Scratch::earliest_pair`] predicts
+/// them.
+struct Pair<'a> {
+    /// Disk `ids[0]`, at the present.
+    a: &'a Mover,
+    /// Disk `ids[1]`, at the present.
+    b: &'a Mover,
+    ids: [u32; 2],
+    /// Shift (m) that brings `b` next to `a` across the periodic boundary.
+    b_shift: [f64; 2],
 }
 
 /// Column or row `c` (any integer) wrapped into `0..k`, with the shift (m)
