@@ -108,7 +108,8 @@ impl CellGrid {
         (self.edges[c], self.edges[c + 1])
     }
 
-    /// The neighbour of column/row `c` at offset `d ∈ {-1, 0, 1}`, and the
+    /// The neighbour of column/row `c` at offset `d` (`|d| < per_side`:
+    /// −1, 0, 1 around a disk, up to ±2 around a colliding pair), and the
     /// shift (m) to add to a position in it to bring it next to `c` across
     /// the periodic boundary.
     #[inline]
@@ -222,6 +223,9 @@ mod tests {
         assert_eq!(g.members(c), &[9]);
         assert_eq!(g.neighbour(8, 1), (0, 10.0));
         assert_eq!(g.neighbour(0, -1), (8, -10.0));
+        assert_eq!(g.neighbour(8, 2), (1, 10.0));
+        assert_eq!(g.neighbour(1, -2), (8, -10.0));
+        assert_eq!(g.neighbour(6, 2), (8, 0.0));
         assert_eq!(g.locate(-0.5, 10.2), (8, 0));
         assert_eq!(g.bounds(8).1, 10.0);
     }

@@ -780,9 +780,9 @@ impl Simulation {
             let mut shifts = [[0.0; 2]; 16];
             let mut image = 0;
             for oy in y0..=y1 {
-                let (ny, sy) = wrap(cy as isize + oy, k, l);
+                let (ny, sy) = self.cells.neighbour(cy, oy);
                 for ox in x0..=x1 {
-                    let (nx, sx) = wrap(cx as isize + ox, k, l);
+                    let (nx, sx) = self.cells.neighbour(cx, ox);
                     shifts[image] = [sx, sy];
                     len = scratch.add(len, &self.cells, self.cells.index(nx, ny), image as u8);
                     image += 1;
@@ -1306,20 +1306,6 @@ struct Pair<'a> {
     ids: [u32; 2],
     /// Shift (m) that brings `b` next to `a` across the periodic boundary.
     b_shift: [f64; 2],
-}
-
-/// Column or row `c` (any integer) wrapped into `0..k`, with the shift (m)
-/// that brings a position in it next to the unwrapped one (box side `l`).
-#[inline(always)]
-fn wrap(c: isize, k: usize, l: f64) -> (usize, f64) {
-    let k = k as isize;
-    if c < 0 {
-        ((c + k) as usize, -l)
-    } else if c >= k {
-        ((c - k) as usize, l)
-    } else {
-        (c as usize, 0.0)
-    }
 }
 
 /// Contact of disks `i` and `j` (both at the present `now`; `j` shifted by
