@@ -790,18 +790,8 @@ impl Simulation {
             }
             scratch.earliest_pair::<true>(len, disks, &pair, &shifts, now, sigma2)
         };
-        let pa = Payload {
-            collision: now + a.0,
-            partner: a.1,
-            partner_events: a.2,
-        };
-        let pb = Payload {
-            collision: now + b.0,
-            partner: b.1,
-            partner_events: b.2,
-        };
-        self.store(i, &mi, pa);
-        self.store(j, &mj, pb);
+        self.store(i, &mi, after(now, a));
+        self.store(j, &mj, after(now, b));
     }
 
     /// Disk `i` leaves its cell at the present.
@@ -967,12 +957,7 @@ impl Simulation {
             } else {
                 scratch.earliest::<true>(len, disks, &me, &shifts, now, sigma2, none)
             };
-        let p = Payload {
-            collision: now + delay,
-            partner,
-            partner_events,
-        };
-        self.store(i, &me, p);
+        self.store(i, &me, after(now, (delay, partner, partner_events)));
     }
 
     /// Stores disk `i`'s best collision `p` and its next crossing, and
@@ -1208,21 +1193,13 @@ impl Scratch {
         let (mut t, mut partner) = (best.0, u32::MAX);
         for (&k, &image) in self.disk[..len].iter().zip(&self.image) {
             let o = &disks[k as usize];
-            let dt = now - o.t;
-            let dr = if SHIFTED {
-                let shift = shifts[image as usize];
-                [
-                    o.pos[0] + o.vel[0] * dt + shift[0] - me.pos[0],
-                    o.pos[1] + o.vel[1] * dt + shift[1] - me.pos[1],
-                ]
+            let shift = if SHIFTED {
+                shifts[image as usize]
             } else {
-                // The same numbers as a shift of +0.0 but for the sign of a
-                // zero, which no contact time depends on.
-                [
-                    o.pos[0] + o.vel[0] * dt - me.pos[0],
-                    o.pos[1] + o.vel[1] * dt - me.pos[1],
-                ]
+                [0.0; 2]
             };
+            let p = present::<SHIFTED>(o, now, shift);
+            let dr = [p[0] - me.pos[0], p[1] - me.pos[1]];
             let dv = [o.vel[0] - me.vel[0], o.vel[1] - me.vel[1]];
             let tk = contact_time(dr, dv, sigma2);
             let better = tk < t;
@@ -1267,16 +1244,12 @@ impl Scratch {
         };
         for (&k, &image) in self.disk[..len].iter().zip(&self.image) {
             let o = &disks[k as usize];
-            let dt = now - o.t;
-            let p = if SHIFTED {
-                let shift = shifts[image as usize];
-                [
-                    o.pos[0] + o.vel[0] * dt + shift[0],
-                    o.pos[1] + o.vel[1] * dt + shift[1],
-                ]
+            let shift = if SHIFTED {
+                shifts[image as usize]
             } else {
-                [o.pos[0] + o.vel[0] * dt, o.pos[1] + o.vel[1] * dt]
+                [0.0; 2]
             };
+            let p = present::<SHIFTED>(o, now, shift);
             for lane in 0..2 {
                 let dr = [p[0] - base[lane][0], p[1] - base[lane][1]];
                 let dv = [o.vel[0] - me[lane].vel[0], o.vel[1] - me[lane].vel[1]];
@@ -1293,6 +1266,31 @@ impl Scratch {
             (t[lane], partner[lane], select(found, events, 0))
         };
         (result(0), result(1))
+    }
+}
+
+/// Position (m) of candidate `o` at the present `now`, plus `shift` if
+/// `SHIFTED` (without, the same numbers as a shift of +0.0 but for the sign
+/// of a zero, which no contact time depends on).
+#[inline(always)]
+fn present<const SHIFTED: bool>(o: &Disk, now: f64, shift: [f64; 2]) -> [f64; 2] {
+    let dt = now - o.t;
+    let p = [o.pos[0] + o.vel[0] * dt, o.pos[1] + o.vel[1] * dt];
+    if SHIFTED {
+        [p[0] + shift[0], p[1] + shift[1]]
+    } else {
+        p
+    }
+}
+
+/// The payload of a best collision `(delay, partner, partner's events)`
+/// found at the present `now` (an infinite delay: none).
+#[inline(always)]
+fn after(now: f64, best: (f64, u32, u32)) -> Payload {
+    Payload {
+        collision: now + best.0,
+        partner: best.1,
+        partner_events: best.2,
     }
 }
 
@@ -1348,24 +1346,25 @@ fn predict_pair(
 mod tests {
     use super::*;
 
-    fn two_disks(v: f64) -> Simulation {
-        let g = Geometry {
+    /// A box 10 m wide for disks of radius 0.5 m and mass 1 kg (cells of
+    /// 10/9 m).
+    fn ten_wide() -> Geometry {
+        Geometry {
             side: 10.0,
             radius: 0.5,
             mass: 1.0,
             v_r: 1.0,
-        };
+        }
+    }
+
+    fn two_disks(v: f64) -> Simulation {
+        let g = ten_wide();
         Simulation::with_seed(g, &[[2.0, 5.0], [5.0, 5.0]], &[[v, 0.0], [-v, 0.0]], 1)
     }
 
     #[test]
     fn positions_just_below_zero_wrap_into_the_box() {
-        let g = Geometry {
-            side: 10.0,
-            radius: 0.5,
-            mass: 1.0,
-            v_r: 1.0,
-        };
+        let g = ten_wide();
         let s = Simulation::with_seed(g, &[[-1e-20, 5.0], [5.0, -1e-300]], &[[0.0; 2]; 2], 1);
         for d in s.disks() {
             assert!(
@@ -1409,12 +1408,7 @@ mod tests {
         // crossings find nothing new, so the collision time predicted at
         // the start must come through them unrounded (subtracting and
         // adding the crossing time would move it by an ulp).
-        let g = Geometry {
-            side: 10.0,
-            radius: 0.5,
-            mass: 1.0,
-            v_r: 1.0,
-        };
+        let g = ten_wide();
         let mut drifted = 0;
         for v in [0.3, 4.239, 0.7, 3.389, 1.3, 2.617, 0.11, 2.159, 1.644] {
             let positions = [[1.2, 5.5], [3.2, 5.5]];
@@ -1448,12 +1442,7 @@ mod tests {
         // the pair touches. It must not be predicted to collide again (at
         // once, again and again, with the clock standing still): the two
         // move on together and part tangentially.
-        let g = Geometry {
-            side: 10.0,
-            radius: 0.5,
-            mass: 1.0,
-            v_r: 1.0,
-        };
+        let g = ten_wide();
         use rand::RngExt;
         let mut rng = Pcg64Mcg::seed_from_u64(7);
         let mut collided = 0;
@@ -1528,12 +1517,7 @@ mod tests {
 
     #[test]
     fn periodic_collision_across_the_boundary() {
-        let g = Geometry {
-            side: 10.0,
-            radius: 0.5,
-            mass: 1.0,
-            v_r: 1.0,
-        };
+        let g = ten_wide();
         // disks at x = 0.6 and 9.4 are 1.2 apart through the boundary
         let mut s =
             Simulation::with_seed(g, &[[0.6, 5.0], [9.4, 5.0]], &[[-0.1, 0.0], [0.1, 0.0]], 1);
