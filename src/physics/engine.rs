@@ -650,7 +650,7 @@ impl Simulation {
             } else {
                 self.tallies.counts.stale += 1;
                 self.sync(i);
-                self.predict(i);
+                self.predict(i, u32::MAX);
             }
         } else {
             self.cell_crossing(i, p);
@@ -728,10 +728,13 @@ impl Simulation {
     fn predict_partners(&mut self, i: usize, j: usize) {
         let k = self.cells.per_side();
         // In boxes under five cells wide the block could hold a cell twice
-        // and reach another image of the partner: one disk at a time.
+        // and reach another image of the partner: one disk at a time, each
+        // leaving the other out (a 3×3 block holds each cell once, and the
+        // partner in it is the image just collided with: any other is two
+        // cells away, out of reach until one of them crosses a cell).
         if k < 5 {
-            self.predict(i);
-            self.predict(j);
+            self.predict(i, j as u32);
+            self.predict(j, i as u32);
             return;
         }
         let (mi, mj) = (Mover::of(&self.disks[i]), Mover::of(&self.disks[j]));
@@ -910,8 +913,10 @@ impl Simulation {
         }
     }
 
-    /// Full prediction for disk `i` (at the present) against its 3×3 cells.
-    fn predict(&mut self, i: usize) {
+    /// Full prediction for disk `i` (at the present) against its 3×3 cells,
+    /// leaving out disk `partner` (`u32::MAX`: none), which `i` has just
+    /// collided with (see [`Simulation::predict_partners`]).
+    fn predict(&mut self, i: usize, partner: u32) {
         let me = Mover::of(&self.disks[i]);
         let (cx, cy) = me.cell();
         let k = self.cells.per_side();
@@ -949,6 +954,11 @@ impl Simulation {
         // its place.
         debug_assert_eq!(scratch.disk[own + me.slot as usize], i as u32);
         len = scratch.remove(len, own + me.slot as usize);
+        if partner != u32::MAX
+            && let Some(at) = scratch.disk[..len].iter().position(|&k| k == partner)
+        {
+            len = scratch.remove(len, at);
+        }
         let (disks, now, sigma2) = (&self.disks, self.time, self.sigma2);
         // Away from the box's edges no candidate needs a shift.
         let (delay, partner, partner_events, _) =
@@ -1435,29 +1445,30 @@ mod tests {
         assert!(drifted > 0);
     }
 
-    #[test]
-    fn a_fully_inelastic_pair_never_collides_again_at_once() {
-        // Restitution 0 without the TC model: after the collision the
-        // normal relative speed is zero up to round-off, of either sign, and
-        // the pair touches. It must not be predicted to collide again (at
-        // once, again and again, with the clock standing still): the two
-        // move on together and part tangentially.
-        let g = ten_wide();
+    /// Restitution 0 without the TC model, 400 random pairs that touch
+    /// once in box `g` (disks of radius 0.5 m), each run for `horizon`
+    /// closing times: after the collision the normal relative speed is zero
+    /// up to round-off, of either sign, and the pair touches. It must not
+    /// be predicted to collide again (at once, again and again, with the
+    /// clock standing still): the two move on together and part
+    /// tangentially.
+    fn fully_inelastic_pairs_collide_once(g: Geometry, horizon: f64) {
         use rand::RngExt;
         let mut rng = Pcg64Mcg::seed_from_u64(7);
         let mut collided = 0;
+        let c = 0.5 * g.side;
         for _ in 0..400 {
             let angle: f64 = rng.random_range(-1.2..1.2);
             let speed: f64 = rng.random_range(0.2..3.0);
             let (sin, cos) = angle.sin_cos();
             // Disk 1 at distance 2 along `angle` from disk 0, both closing
             // in along x; they touch once.
-            let positions = [[4.0, 5.0], [4.0 + 2.0 * cos, 5.0 + 2.0 * sin]];
+            let positions = [[c - 1.0, c], [c - 1.0 + 2.0 * cos, c + 2.0 * sin]];
             let velocities = [[speed, 0.3 * speed], [-speed, 0.3 * speed]];
             let mut s = Simulation::with_seed(g, &positions, &velocities, 1);
             s.set_restitution(0.0);
             s.set_tc_duration(0.0);
-            s.advance_to(4.0 / speed).unwrap();
+            s.advance_to(horizon / speed).unwrap();
             assert!(
                 s.tallies().counts.collisions <= 1,
                 "angle {angle}, speed {speed}: {} collisions",
@@ -1466,6 +1477,25 @@ mod tests {
             collided += s.tallies().counts.collisions;
         }
         assert!(collided > 100, "{collided} of 400 pairs collided");
+    }
+
+    #[test]
+    fn a_fully_inelastic_pair_never_collides_again_at_once() {
+        // Nine cells per side: the two disks predict together.
+        fully_inelastic_pairs_collide_once(ten_wide(), 4.0);
+    }
+
+    #[test]
+    fn a_fully_inelastic_pair_never_collides_again_at_once_in_a_narrow_box() {
+        // Four cells per side: the two disks predict one at a time. The run
+        // ends before the pair, parting at a relative speed of at most
+        // 2 × 1.3 × `speed`, could meet another image 4.4 m away.
+        let g = Geometry {
+            side: 4.4,
+            ..ten_wide()
+        };
+        assert_eq!(CellGrid::new(g.side, 2.0 * g.radius).per_side(), 4);
+        fully_inelastic_pairs_collide_once(g, 1.5);
     }
 
     #[test]
