@@ -1021,23 +1021,36 @@ impl Simulation {
         const HALF: [(isize, isize); 4] = [(1, 0), (1, 1), (0, 1), (-1, 1)];
         let (cells, disks, predictions) = (&self.cells, &self.disks, &mut pending);
         let sigma2 = self.sigma2;
+        let mut others = Scratch::default();
         for cy in 0..k {
             for cx in 0..k {
                 let c = cells.index(cx, cy);
                 let members = cells.members(c);
+                // Most cells are empty (0.44 disks per cell on average at
+                // ν = 0.34, fewer in the voids between clusters).
+                if members.is_empty() {
+                    continue;
+                }
                 for (a, &i) in members.iter().enumerate() {
                     for &j in &members[a + 1..] {
                         predict_pair(disks, predictions, i, j, [0.0, 0.0], now, sigma2);
                     }
                 }
-                for (ox, oy) in HALF {
+                // The disks of the four cells of the half stencil in one
+                // list, with their periodic shifts: one loop per disk
+                // instead of four of varying length.
+                let mut shifts = [[0.0; 2]; 4];
+                let mut len = 0;
+                for (image, (ox, oy)) in HALF.into_iter().enumerate() {
                     let (nx, sx) = cells.neighbour(cx, ox);
                     let (ny, sy) = cells.neighbour(cy, oy);
-                    let other = cells.members(cells.index(nx, ny));
-                    for &i in members {
-                        for &j in other {
-                            predict_pair(disks, predictions, i, j, [sx, sy], now, sigma2);
-                        }
+                    shifts[image] = [sx, sy];
+                    len = others.add(len, cells, cells.index(nx, ny), image as u8);
+                }
+                for &i in members {
+                    for (&j, &image) in others.disk[..len].iter().zip(&others.image) {
+                        let shift = shifts[image as usize];
+                        predict_pair(disks, predictions, i, j, shift, now, sigma2);
                     }
                 }
             }
