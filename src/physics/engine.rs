@@ -1501,8 +1501,10 @@ mod tests {
     #[test]
     fn a_fully_inelastic_pair_never_collides_again_at_once_in_a_narrow_box() {
         // Four cells per side: the two disks predict one at a time. The run
-        // ends before the pair, parting at a relative speed of at most
-        // 2 × 1.3 × `speed`, could meet another image 4.4 m away.
+        // ends before the pair could touch another image of each other:
+        // that takes 4.4 − 2 = 2.4 m of relative travel after touching,
+        // and they touch after at least 0.5 / `speed` and part at a
+        // relative speed of at most 2 `speed`, so travel at most 2 m.
         let g = Geometry {
             side: 4.4,
             ..ten_wide()
