@@ -1216,12 +1216,7 @@ impl Scratch {
         let (mut t, mut partner) = (best.0, u32::MAX);
         for (&k, &image) in self.disk[..len].iter().zip(&self.image) {
             let o = &disks[k as usize];
-            let shift = if SHIFTED {
-                shifts[image as usize]
-            } else {
-                [0.0; 2]
-            };
-            let p = present::<SHIFTED>(o, now, shift);
+            let p = present::<SHIFTED, _>(o, now, shifts, image);
             let dr = [p[0] - me.pos[0], p[1] - me.pos[1]];
             let dv = [o.vel[0] - me.vel[0], o.vel[1] - me.vel[1]];
             let tk = contact_time(dr, dv, sigma2);
@@ -1267,12 +1262,7 @@ impl Scratch {
         };
         for (&k, &image) in self.disk[..len].iter().zip(&self.image) {
             let o = &disks[k as usize];
-            let shift = if SHIFTED {
-                shifts[image as usize]
-            } else {
-                [0.0; 2]
-            };
-            let p = present::<SHIFTED>(o, now, shift);
+            let p = present::<SHIFTED, _>(o, now, shifts, image);
             for lane in 0..2 {
                 let dr = [p[0] - base[lane][0], p[1] - base[lane][1]];
                 let dv = [o.vel[0] - me[lane].vel[0], o.vel[1] - me[lane].vel[1]];
@@ -1292,14 +1282,21 @@ impl Scratch {
     }
 }
 
-/// Position (m) of candidate `o` at the present `now`, plus `shift` if
-/// `SHIFTED` (without, the same numbers as a shift of +0.0 but for the sign
-/// of a zero, which no contact time depends on).
+/// Position (m) of candidate `o` at the present `now`, plus its periodic
+/// shift `shifts[image]` if `SHIFTED` (without, `shifts` is not read and the
+/// numbers are those of a shift of +0.0 but for the sign of a zero, which no
+/// contact time depends on).
 #[inline(always)]
-fn present<const SHIFTED: bool>(o: &Disk, now: f64, shift: [f64; 2]) -> [f64; 2] {
+fn present<const SHIFTED: bool, const M: usize>(
+    o: &Disk,
+    now: f64,
+    shifts: &[[f64; 2]; M],
+    image: u8,
+) -> [f64; 2] {
     let dt = now - o.t;
     let p = [o.pos[0] + o.vel[0] * dt, o.pos[1] + o.vel[1] * dt];
     if SHIFTED {
+        let shift = shifts[image as usize];
         [p[0] + shift[0], p[1] + shift[1]]
     } else {
         p
