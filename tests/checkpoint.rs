@@ -267,7 +267,7 @@ import sys, json
 try:
     from ase.io import read
 except ImportError:
-    sys.exit("ASE is missing: pip install ase")
+    sys.exit("ASE is missing: tests/run.sh installs it into target/python")
 frames = read(sys.argv[1], index=":")
 a = frames[-1]
 v = a.arrays["velo"] if "velo" in a.arrays else a.get_velocities()
@@ -283,8 +283,19 @@ print(json.dumps({
     "temperature": a.info["temperature"],
 }))
 "#;
+    // tests/run.sh installs ASE into the project-local target/python.
+    let local = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .parent()
+        .expect("the target directory")
+        .join("python");
+    let mut python_path = std::ffi::OsString::from(&local);
+    if let Some(outer) = std::env::var_os("PYTHONPATH") {
+        python_path.push(":");
+        python_path.push(outer);
+    }
     let out = Command::new("python3")
         .args(["-c", script, s(&xyz)])
+        .env("PYTHONPATH", python_path)
         .output()
         .expect("python3 runs");
     assert!(

@@ -1,7 +1,7 @@
 //! The real window, under a virtual X server (Xvfb): the app started as
 //! `granular-gas --frames N --screenshot FILE` draws N frames, saves what
 //! the window showed and exits 0. Needs `Xvfb` (Debian package `xvfb`,
-//! which `.ci/run` installs); without it the test fails and says so.
+//! which `tests/run.sh` installs); without it the test fails and says so.
 
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
@@ -75,7 +75,7 @@ fn xvfb() -> Xvfb {
             .stderr(Stdio::null())
             .spawn()
             .unwrap_or_else(|e| {
-                panic!("cannot start Xvfb ({e}): install it with `apt-get install xvfb`")
+                panic!("cannot start Xvfb ({e}): tests/run.sh installs it (Debian package xvfb)")
             });
         let socket = format!("/tmp/.X11-unix/X{n}");
         let deadline = Instant::now() + Duration::from_secs(10);

@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# The test command: provisions what the tests need, then runs them all.
+#
+#   tests/run.sh [ARGS...]      # ARGS go to `cargo test --release`
+#
+# The tests need, besides Rust:
+#   - Mesa's EGL and OpenGL (llvmpipe): the rendering tests draw for real on
+#     the software adapter (Debian: libegl1 libegl-mesa0 libgl1-mesa-dri);
+#   - Xvfb: the window test runs the real app under a virtual X server
+#     (Debian: xvfb);
+#   - Python 3 with ASE: a trajectory test reads our extended XYZ with a
+#     reader we did not write. ASE goes into the project-local
+#     target/python (pip install --target), never into the system's Python.
+#
+# What is already there is left alone, so a second run installs nothing.
+# What is missing is installed with apt-get (as root, or through sudo
+# without a password) and pip. Where that cannot be done (no root, no
+# network) the script names what to install and exits 1: no test is ever
+# skipped for lack of a tool.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+target=${CARGO_TARGET_DIR:-target}
+python_dir=$(mkdir -p "$target" && cd "$target" && pwd)/python
+
+say() { echo "tests/run.sh: $*" >&2; }
+
+# --- system packages -------------------------------------------------------
+need=()
+ldconfig -p 2>/dev/null | grep -q 'libEGL\.so\.1' || need+=(libegl1)
+ldconfig -p 2>/dev/null | grep -q 'libEGL_mesa\.so' || need+=(libegl-mesa0 libgl1-mesa-dri)
+command -v Xvfb >/dev/null || need+=(xvfb)
+command -v python3 >/dev/null || need+=(python3 python3-pip)
+if command -v python3 >/dev/null && ! python3 -m pip --version >/dev/null 2>&1; then
+  need+=(python3-pip)
+fi
+
+if [ ${#need[@]} -gt 0 ]; then
+  if [ "$(id -u)" -eq 0 ]; then
+    as_root=()
+  elif command -v sudo >/dev/null && sudo -n true 2>/dev/null; then
+    as_root=(sudo -n)
+  else
+    say "missing system packages: ${need[*]}"
+    say "install them as root and run this again:"
+    say "  apt-get update && apt-get install -y ${need[*]}"
+    exit 1
+  fi
+  say "installing ${need[*]}"
+  export DEBIAN_FRONTEND=noninteractive
+  if ! "${as_root[@]}" apt-get update -q || ! "${as_root[@]}" apt-get install -y -q "${need[@]}"; then
+    say "apt-get could not install ${need[*]} (no network?)"
+    say "install them and run this again: apt-get install -y ${need[*]}"
+    exit 1
+  fi
+fi
+
+# --- ASE, project-local ------------------------------------------------------
+export PYTHONPATH="$python_dir${PYTHONPATH:+:$PYTHONPATH}"
+if ! python3 -c "import ase" 2>/dev/null; then
+  say "installing ASE into $python_dir"
+  if ! python3 -m pip install -q --disable-pip-version-check --target "$python_dir" ase; then
+    say "pip could not install ASE (no network?)"
+    say "install it and run this again: python3 -m pip install --target $python_dir ase"
+    exit 1
+  fi
+  python3 -c "import ase" || { say "ASE installed into $python_dir but does not import"; exit 1; }
+fi
+
+# --- the tests ---------------------------------------------------------------
+# Every test binary runs, even after a failure, so that one failure does not
+# hide the others.
+exec cargo test --release --no-fail-fast "$@"
