@@ -59,7 +59,8 @@ fi
 export PYTHONPATH="$python_dir${PYTHONPATH:+:$PYTHONPATH}"
 if ! python3 -c "import ase" 2>/dev/null; then
   say "installing ASE into $python_dir"
-  if ! python3 -m pip install -q --disable-pip-version-check --target "$python_dir" ase; then
+  if ! python3 -m pip install -q --disable-pip-version-check --no-warn-conflicts \
+       --root-user-action=ignore --target "$python_dir" ase; then
     say "pip could not install ASE (no network?)"
     say "install it and run this again: python3 -m pip install --target $python_dir ase"
     exit 1
