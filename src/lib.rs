@@ -13,10 +13,13 @@
 #![warn(missing_docs)]
 
 pub mod analysis;
+#[cfg(feature = "gui")]
 pub mod app;
 pub mod cli;
 pub mod experiment;
 pub mod figures;
 pub mod physics;
+#[cfg(feature = "gui")]
 pub mod picture;
+#[cfg(feature = "gui")]
 pub mod render;

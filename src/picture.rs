@@ -6,7 +6,7 @@
 use image::RgbaImage;
 
 use crate::analysis::structure::local_hexatic_order;
-use crate::experiment::run::FinalState;
+use crate::physics::GasState;
 use crate::render::color::{Palette, viridis};
 use crate::render::overlay::{self, Legend};
 use crate::render::{DiskRenderer, Gpu, RenderError, Rgba, Scene, View};
@@ -40,58 +40,63 @@ pub struct ColorScale {
     pub note: Option<String>,
 }
 
-/// Colours of the disks of `state` in `mode`, and the scale they follow
-/// (none in the uniform mode).
-pub fn disk_colors(
-    state: &FinalState,
-    mode: ColorMode,
-    palette: &Palette,
-) -> (Vec<Rgba>, Option<ColorScale>) {
+/// The number each disk is coloured by in `mode`: speed over the rms
+/// speed, or local hexatic order q6; empty in the uniform mode. The first
+/// half of the one colour path (the window's simulation thread computes it,
+/// so that the window never runs an analysis).
+pub fn color_values(state: &GasState, mode: ColorMode) -> Vec<f64> {
     match mode {
-        ColorMode::Uniform => (vec![palette.disk; state.positions.len()], None),
+        ColorMode::Uniform => Vec::new(),
         ColorMode::Speed => {
-            let n = state.velocities.len().max(1) as f64;
-            let mean_v2 = state
-                .velocities
-                .iter()
-                .map(|v| v[0] * v[0] + v[1] * v[1])
-                .sum::<f64>()
-                / n;
-            let rms = mean_v2.sqrt();
-            let colors = state
+            let rms = state.rms_speed();
+            state
                 .velocities
                 .iter()
                 .map(|v| {
-                    let s = if rms > 0.0 {
+                    if rms > 0.0 {
                         v[0].hypot(v[1]) / rms
                     } else {
                         0.0
-                    };
-                    viridis(s / SPEED_SCALE_MAX)
+                    }
                 })
-                .collect();
-            (
-                colors,
-                Some(ColorScale {
-                    title: "speed |v| / v_rms".into(),
-                    lo: 0.0,
-                    hi: SPEED_SCALE_MAX,
-                    note: Some(format!("v_rms = {}", short(rms, "m/s"))),
-                }),
-            )
+                .collect()
         }
-        ColorMode::Structure => {
-            let q6 = local_hexatic_order(&state.positions, state.side, 2.0 * state.radius);
-            (
-                q6.iter().map(|&q| viridis(q)).collect(),
-                Some(ColorScale {
-                    title: "hexatic order q6".into(),
-                    lo: 0.0,
-                    hi: 1.0,
-                    note: None,
-                }),
-            )
-        }
+        ColorMode::Structure => local_hexatic_order(&state.positions, state.side, state.diameter()),
+    }
+}
+
+/// The colours of `n` disks in `mode` from their [`color_values`]: the
+/// palette's disk colour in the uniform mode (or when the values do not
+/// match the disks, as in the instant after a change of mode), else the
+/// viridis map over the mode's scale. The second half of the colour path.
+pub fn colors(values: &[f64], mode: ColorMode, n: usize, palette: &Palette) -> Vec<Rgba> {
+    let scale_max = match mode {
+        ColorMode::Speed => SPEED_SCALE_MAX,
+        _ => 1.0,
+    };
+    if mode == ColorMode::Uniform || values.len() != n {
+        vec![palette.disk; n]
+    } else {
+        values.iter().map(|&v| viridis(v / scale_max)).collect()
+    }
+}
+
+/// What the colours of `mode` mean for `state` (none in the uniform mode).
+pub fn color_scale(state: &GasState, mode: ColorMode) -> Option<ColorScale> {
+    match mode {
+        ColorMode::Uniform => None,
+        ColorMode::Speed => Some(ColorScale {
+            title: "speed |v| / v_rms".into(),
+            lo: 0.0,
+            hi: SPEED_SCALE_MAX,
+            note: Some(format!("v_rms = {}", short(state.rms_speed(), "m/s"))),
+        }),
+        ColorMode::Structure => Some(ColorScale {
+            title: "hexatic order q6".into(),
+            lo: 0.0,
+            hi: 1.0,
+            note: None,
+        }),
     }
 }
 
@@ -100,23 +105,16 @@ fn short(v: f64, unit: &str) -> String {
     format!("{v:.3e} {unit}")
 }
 
-/// The scene of `state` in `mode`.
-pub fn scene(
-    state: &FinalState,
-    mode: ColorMode,
-    palette: &Palette,
-) -> (Scene, Option<ColorScale>) {
-    let (colors, scale) = disk_colors(state, mode, palette);
-    (
-        Scene::new(
-            state.side,
-            state.radius,
-            &state.positions,
-            &colors,
-            palette.background,
-            palette.surround,
-        ),
-        scale,
+/// The scene of `state` coloured by its [`color_values`] `values` in
+/// `mode`: what the window and the snapshot command both draw.
+pub fn scene(state: &GasState, values: &[f64], mode: ColorMode, palette: &Palette) -> Scene {
+    Scene::new(
+        state.side,
+        state.radius,
+        &state.positions,
+        &colors(values, mode, state.len(), palette),
+        palette.background,
+        palette.surround,
     )
 }
 
@@ -129,13 +127,14 @@ pub fn strip_height(size: u32) -> u32 {
 /// coloured modes a strip below it with `caption` and the colour bar.
 pub fn snapshot(
     gpu: &Gpu,
-    state: &FinalState,
+    state: &GasState,
     mode: ColorMode,
     palette: &Palette,
     size: u32,
     caption: &str,
 ) -> Result<RgbaImage, RenderError> {
-    let (scene, scale) = scene(state, mode, palette);
+    let scene = scene(state, &color_values(state, mode), mode, palette);
+    let scale = color_scale(state, mode);
     let mut renderer = DiskRenderer::new(&gpu.device, crate::render::headless::OFFSCREEN_FORMAT);
     let view = View::default();
     let Some(scale) = scale else {

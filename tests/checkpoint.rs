@@ -22,7 +22,7 @@ fn scratch(name: &str) -> PathBuf {
 }
 
 fn finish_without_clock(state: RunState) -> RunOutput {
-    let mut out = state.finish(0.0);
+    let mut out = state.finish();
     out.report.wall_s = 0.0;
     out.report.collisions_per_s = 0.0;
     out

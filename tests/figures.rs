@@ -7,8 +7,9 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
+use granular_gas::figures::distribution::alpha;
 use granular_gas::figures::ensemble::RunRecord;
-use granular_gas::figures::report::{alpha, gamma};
+use libm::tgamma as gamma;
 use rand::SeedableRng;
 use rand_distr::{Distribution, Gamma};
 use rand_pcg::Pcg64Mcg;

@@ -11,6 +11,7 @@ use common::{g_r, henderson, preset, run_ok, t_mf};
 use granular_gas::analysis::goodness::{kolmogorov_tail, ks_test, normal_cdf};
 use granular_gas::experiment::run::{RunError, initial_simulation, run};
 use granular_gas::physics::initial::{equal_speed_velocities, lattice_positions};
+use granular_gas::physics::settings::Settings;
 use granular_gas::physics::{EngineError, Geometry, Params, Simulation};
 use rand::SeedableRng;
 use rand_pcg::Pcg64Mcg;
@@ -500,7 +501,10 @@ fn engine_matches_brute_force_event_driven_reference() {
             v_r: p.v_r,
         };
         let mut sim = Simulation::with_seed(geometry, &pos, &vel, 3);
-        sim.set_restitution(r);
+        sim.apply(&Settings {
+            restitution: r,
+            ..Settings::ELASTIC
+        });
         let mut reference = BruteForce {
             pos: pos.clone(),
             vel: vel.clone(),

@@ -2,7 +2,7 @@
 //! software rasteriser through GL or Vulkan). Never skipped: without an
 //! adapter these tests fail with the message that says what to install.
 
-use granular_gas::experiment::run::FinalState;
+use granular_gas::physics::GasState;
 use granular_gas::picture::{self, ColorMode};
 use granular_gas::render::color::{Palette, viridis};
 use granular_gas::render::{DiskRenderer, Gpu, Scene, View};
@@ -102,7 +102,7 @@ fn a_disk_across_the_edge_shows_on_both_sides() {
 }
 
 /// A state with a hexagonal cluster (speed 0.1) in a gas of fast disks.
-fn mixed_state() -> FinalState {
+fn mixed_state() -> GasState {
     let side = 0.1;
     let radius = 0.001;
     let mut positions = Vec::new();
@@ -119,7 +119,7 @@ fn mixed_state() -> FinalState {
         positions.push([0.08 + 0.004 * (k % 5) as f64, 0.01 + 0.008 * (k / 5) as f64]);
         velocities.push([0.0, 1.0 + 0.05 * k as f64]);
     }
-    FinalState {
+    GasState {
         side,
         radius,
         time: 0.0,

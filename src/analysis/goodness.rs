@@ -1,26 +1,12 @@
 //! Goodness of fit: the one-sample Kolmogorov–Smirnov test against a known
-//! distribution, and the normal distribution function it is used with.
-
-/// Complementary error function, fractional error below 1.2e-7 everywhere
-/// (Chebyshev fit of Numerical Recipes' `erfcc`).
-pub fn erfc(x: f64) -> f64 {
-    let z = x.abs();
-    let t = 1.0 / (1.0 + 0.5 * z);
-    let poly = -z * z - 1.265_512_23
-        + t * (1.000_023_68
-            + t * (0.374_091_96
-                + t * (0.096_784_18
-                    + t * (-0.186_288_06
-                        + t * (0.278_868_07
-                            + t * (-1.135_203_98
-                                + t * (1.488_515_87 + t * (-0.822_152_23 + t * 0.170_872_77))))))));
-    let r = t * poly.exp();
-    if x >= 0.0 { r } else { 2.0 - r }
-}
+//! distribution, and the normal distribution function it is used with (no
+//! maintained crate offers the one-sample test with Stephens' correction).
 
 /// Distribution function of the normal law with mean `mu` and standard deviation `sd`.
+/// `Φ(x) = erfc(-(x - μ) / (σ √2)) / 2`, with the complementary error
+/// function of `libm` (the port of FreeBSD's msun, accurate to an ulp).
 pub fn normal_cdf(x: f64, mu: f64, sd: f64) -> f64 {
-    0.5 * erfc(-(x - mu) / (sd * std::f64::consts::SQRT_2))
+    0.5 * libm::erfc(-(x - mu) / (sd * std::f64::consts::SQRT_2))
 }
 
 /// Result of a Kolmogorov–Smirnov test.
@@ -79,11 +65,12 @@ mod tests {
     use rand_distr::{Distribution, StandardNormal};
 
     #[test]
-    fn erfc_reference_values() {
-        // erfc(0) = 1, erfc(1) = 0.157299207050285, erfc(-0.5) = 1.520499877813047
-        assert!((erfc(0.0) - 1.0).abs() < 2e-7);
-        assert!((erfc(1.0) / 0.157_299_207_050_285 - 1.0).abs() < 2e-7);
-        assert!((erfc(-0.5) / 1.520_499_877_813_047 - 1.0).abs() < 2e-7);
+    fn normal_cdf_reference_values() {
+        // Φ(0) = 1/2, Φ(1) = 0.841344746068543, Φ(-2) = 0.0227501319481792
+        // (Abramowitz and Stegun, Table 26.1)
+        assert_eq!(normal_cdf(3.0, 3.0, 2.0), 0.5);
+        assert!((normal_cdf(1.0, 0.0, 1.0) / 0.841_344_746_068_543 - 1.0).abs() < 1e-14);
+        assert!((normal_cdf(-2.0, 0.0, 1.0) / 0.022_750_131_948_179_2 - 1.0).abs() < 1e-13);
     }
 
     #[test]

@@ -12,28 +12,26 @@ use std::time::{Duration, Instant};
 use super::mailbox::Mailbox;
 use crate::analysis::fit::{StretchedExponential, Weighting, fit_stretched_exponential};
 use crate::analysis::histogram::Histogram;
-use crate::analysis::structure::local_hexatic_order;
-use crate::experiment::run::{
-    RUNAWAY_FACTOR, equilibrate_and_switch_on, initial_simulation, resolved,
-};
-use crate::physics::driving::Driving;
-use crate::physics::{Params, Simulation};
-use crate::picture::ColorMode;
+use crate::experiment::run::{equilibrate_and_switch_on, initial_simulation, resolved};
+use crate::physics::live::LiveField;
+use crate::physics::settings::Settings;
+use crate::physics::{GasState, Params, Simulation};
+use crate::picture::{self, ColorMode};
 
 /// What the window asks of the simulation.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Command {
-    /// Normal restitution r, live.
-    SetRestitution(f64),
-    /// Driving exponent δ, live.
-    SetDelta(f64),
-    /// Driving rate H_dr (1/s), live.
-    SetDrivingRate(f64),
+    /// A live parameter ([`LIVE`](crate::physics::live::LIVE)): r, δ or
+    /// H_dr, checked against its range; a value outside it is refused with
+    /// a message.
+    SetLive(LiveField, f64),
     /// Pause or run.
     SetPaused(bool),
     /// Advance by one driving period (or one mean free time) and pause.
     Step,
-    /// Start again from these parameters (N, ν, f_dr, seed... take effect).
+    /// Start again from these parameters (N, ν, f_dr, seed... take effect);
+    /// parameters that fail validation are refused with a message and the
+    /// gas runs on.
     Reset(Box<Params>),
     /// Simulated seconds per wall-clock second; `None`: as fast as possible.
     SetSpeed(Option<f64>),
@@ -46,8 +44,6 @@ pub enum Command {
 /// Why the simulation is not running.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Status {
-    /// Equilibrating after a reset.
-    Starting,
     /// Running.
     Running,
     /// Paused by the user.
@@ -77,20 +73,14 @@ pub struct VelocityDistribution {
 pub struct Snapshot {
     /// Parameters in force.
     pub params: Params,
-    /// Simulated time since switch-on, s.
-    pub time: f64,
+    /// The gas: box, disks, simulated time since switch-on (s).
+    pub gas: GasState,
     /// Temperature.
     pub temperature: f64,
-    /// Box side, m.
-    pub side: f64,
-    /// Disk radius, m.
-    pub radius: f64,
-    /// Positions, m.
-    pub positions: Vec<[f64; 2]>,
-    /// Per-disk colour data for the colour mode asked for (empty in the
-    /// uniform mode): speed over rms speed, or hexatic order.
-    pub color_data: Vec<f64>,
-    /// The colour mode `color_data` is for.
+    /// Per-disk colour values for the colour mode asked for
+    /// ([`picture::color_values`]; empty in the uniform mode).
+    pub color_values: Vec<f64>,
+    /// The colour mode `color_values` are for.
     pub color_mode: ColorMode,
     /// Collisions since switch-on.
     pub collisions: u64,
@@ -113,6 +103,9 @@ pub struct Snapshot {
     /// arrived): restitution, and the driving exponent and rate (none
     /// without driving).
     pub engine: EngineSettings,
+    /// The last command refused, numbered (the number grows with each
+    /// refusal, so the window shows each message once), and why.
+    pub refusal: Option<(u64, String)>,
 }
 
 /// Settings read back from the engine.
@@ -124,6 +117,17 @@ pub struct EngineSettings {
     pub delta: Option<f64>,
     /// Per-component kick standard deviation, if driven.
     pub kick_std: Option<f64>,
+}
+
+impl EngineSettings {
+    /// What scripts see of `settings`.
+    fn of(settings: &Settings) -> Self {
+        EngineSettings {
+            restitution: settings.restitution,
+            delta: settings.driving.map(|d| d.delta),
+            kick_std: settings.driving.map(|d| d.kick_std),
+        }
+    }
 }
 
 /// Most points of the temperature history kept (older ones thinned).
@@ -153,6 +157,7 @@ pub struct Worker {
     on: crate::physics::Tallies,
     collisions_per_s: f64,
     real_time_factor: f64,
+    refusal: Option<(u64, String)>,
 }
 
 impl Worker {
@@ -161,7 +166,7 @@ impl Worker {
         Worker {
             params,
             sim: None,
-            status: Status::Starting,
+            status: Status::Paused,
             paused: false,
             speed: None,
             color_mode: ColorMode::Uniform,
@@ -175,6 +180,7 @@ impl Worker {
             on: crate::physics::Tallies::default(),
             collisions_per_s: 0.0,
             real_time_factor: 0.0,
+            refusal: None,
         }
     }
 
@@ -195,16 +201,23 @@ impl Worker {
 
     /// Builds the gas anew from the parameters: lattice, Maxwellian,
     /// elastic equilibration, switch-on.
-    /// If the new gas cannot be built (a packing the lattice cannot hold),
-    /// the old state stays and the failure is shown.
     pub fn reset(&mut self) {
-        let params = resolved(&self.params);
+        self.reset_to(self.params.clone());
+    }
+
+    /// Builds the gas of `params` (validated) and makes them the
+    /// parameters in force. If the new gas cannot be built (a packing the
+    /// lattice cannot hold), the old gas and its parameters stay and the
+    /// failure is shown.
+    fn reset_to(&mut self, new: Params) {
+        let params = resolved(&new);
         let built = initial_simulation(&params).and_then(|(mut sim, _)| {
             equilibrate_and_switch_on(&mut sim, &params, &mut |_| {})?;
             Ok(sim)
         });
         match built {
             Ok(sim) => {
+                self.params = new;
                 self.history.clear();
                 self.history_stride = 1;
                 self.history_skip = 0;
@@ -229,6 +242,13 @@ impl Worker {
         self.status = Status::Failed(message);
     }
 
+    /// Refuses a command: the gas runs on as it was, and the window shows
+    /// `message`.
+    fn refuse(&mut self, message: String) {
+        let number = self.refusal.as_ref().map_or(1, |(k, _)| k + 1);
+        self.refusal = Some((number, message));
+    }
+
     fn reset_distribution(&mut self) {
         self.histogram = Histogram::new(-DISTRIBUTION_RANGE, DISTRIBUTION_RANGE, DISTRIBUTION_BINS);
         self.samples = 0;
@@ -237,27 +257,13 @@ impl Worker {
     /// Applies one command. Returns `false` for [`Command::Quit`].
     pub fn apply(&mut self, command: Command) -> bool {
         match command {
-            Command::SetRestitution(r) => {
-                if (0.0..=1.0).contains(&r) {
-                    self.params.r = r;
-                    if let Some(sim) = &mut self.sim {
-                        sim.set_restitution(r);
-                    }
-                    self.parameters_changed();
+            Command::SetLive(field, value) => match field.parameter().check(value) {
+                Ok(()) => {
+                    field.set(&mut self.params, value);
+                    self.update_settings();
                 }
-            }
-            Command::SetDelta(delta) => {
-                if delta.is_finite() {
-                    self.params.delta = delta;
-                    self.update_driving();
-                }
-            }
-            Command::SetDrivingRate(h) => {
-                if h.is_finite() && h >= 0.0 {
-                    self.params.h_dr = h;
-                    self.update_driving();
-                }
-            }
+                Err(e) => self.refuse(format!("refused: {e}")),
+            },
             Command::SetPaused(p) => {
                 self.paused = p;
                 if !matches!(self.status, Status::Failed(_)) && self.sim.is_some() {
@@ -277,12 +283,12 @@ impl Worker {
                     self.advance_to(t + dt);
                 }
             }
-            Command::Reset(p) => {
-                if p.validate().is_ok() {
-                    self.params = *p;
-                }
-                self.reset();
-            }
+            Command::Reset(p) => match p.validate() {
+                Ok(()) => self.reset_to(*p),
+                Err(e) => self.refuse(format!(
+                    "Reset refused: {e}; the gas runs on with its parameters"
+                )),
+            },
             Command::SetSpeed(s) => self.speed = s.filter(|v| v.is_finite() && *v > 0.0),
             Command::SetColorMode(m) => self.color_mode = m,
             Command::Quit => return false,
@@ -290,16 +296,10 @@ impl Worker {
         true
     }
 
-    fn update_driving(&mut self) {
+    /// Applies the settings of the parameters in force to the running gas.
+    fn update_settings(&mut self) {
         if let Some(sim) = &mut self.sim {
-            sim.set_driving(Driving::from_params(&self.params));
-            let t_ref = self
-                .params
-                .mean_field()
-                .steady_temperature()
-                .unwrap_or(0.0)
-                .max(sim.temperature());
-            sim.set_runaway_limit(RUNAWAY_FACTOR * t_ref.max(f64::MIN_POSITIVE));
+            sim.apply(&Settings::new(&self.params, sim.temperature()));
         }
         self.parameters_changed();
     }
@@ -438,12 +438,13 @@ impl Worker {
     pub fn failure_snapshot(&self) -> Snapshot {
         Snapshot {
             params: self.params.clone(),
-            time: 0.0,
+            gas: GasState {
+                side: self.params.side(),
+                radius: self.params.a,
+                ..GasState::default()
+            },
             temperature: 0.0,
-            side: self.params.side(),
-            radius: self.params.a,
-            positions: Vec::new(),
-            color_data: Vec::new(),
+            color_values: Vec::new(),
             color_mode: self.color_mode,
             collisions: 0,
             tc_activations: 0,
@@ -458,6 +459,7 @@ impl Worker {
                 delta: None,
                 kick_std: None,
             },
+            refusal: self.refusal.clone(),
         }
     }
 
@@ -467,39 +469,17 @@ impl Worker {
             // nothing built yet: only a failure has something to show
             return matches!(self.status, Status::Failed(_)).then(|| self.failure_snapshot());
         };
-        let positions = sim.positions();
-        let g = sim.geometry();
-        let color_data = match self.color_mode {
-            ColorMode::Uniform => Vec::new(),
-            ColorMode::Speed => {
-                let v = sim.velocities();
-                let rms = (v.iter().map(|w| w[0] * w[0] + w[1] * w[1]).sum::<f64>()
-                    / v.len() as f64)
-                    .sqrt();
-                v.iter()
-                    .map(|w| {
-                        if rms > 0.0 {
-                            w[0].hypot(w[1]) / rms
-                        } else {
-                            0.0
-                        }
-                    })
-                    .collect()
-            }
-            ColorMode::Structure => local_hexatic_order(&positions, g.side, 2.0 * g.radius),
-        };
-        let t = sim.tallies();
+        let gas = sim.state();
+        let color_values = picture::color_values(&gas, self.color_mode);
+        let since_on = (sim.tallies() - self.on).counts;
         Some(Snapshot {
             params: self.params.clone(),
-            time: sim.time(),
+            gas,
             temperature: sim.temperature(),
-            side: g.side,
-            radius: g.radius,
-            positions,
-            color_data,
+            color_values,
             color_mode: self.color_mode,
-            collisions: t.counts.collisions - self.on.counts.collisions,
-            tc_activations: t.counts.tc_activations - self.on.counts.tc_activations,
+            collisions: since_on.collisions,
+            tc_activations: since_on.tc_activations,
             collisions_per_s: if self.is_running() {
                 self.collisions_per_s
             } else {
@@ -514,11 +494,8 @@ impl Worker {
             change: self.change,
             distribution: self.distribution(),
             status: self.status.clone(),
-            engine: EngineSettings {
-                restitution: sim.restitution(),
-                delta: sim.driving().map(|d| d.delta),
-                kick_std: sim.driving().map(|d| d.kick_std),
-            },
+            engine: EngineSettings::of(&sim.settings()),
+            refusal: self.refusal.clone(),
         })
     }
 }
@@ -664,16 +641,16 @@ mod tests {
         w.reset();
         assert_eq!(w.status(), &Status::Running);
         for c in [
-            Command::SetRestitution(0.5),
-            Command::SetRestitution(0.8),
-            Command::SetDelta(0.5),
-            Command::SetDrivingRate(2.0),
+            Command::SetLive(LiveField::Restitution, 0.5),
+            Command::SetLive(LiveField::Restitution, 0.8),
+            Command::SetLive(LiveField::Delta, 0.5),
+            Command::SetLive(LiveField::DrivingRate, 2.0),
         ] {
             assert!(w.apply(c));
         }
         let sim = w.simulation().unwrap();
-        assert_eq!(sim.restitution(), 0.8);
-        let d = sim.driving().unwrap();
+        assert_eq!(sim.settings().restitution, 0.8);
+        let d = sim.settings().driving.unwrap();
         assert_eq!(d.delta, 0.5);
         let expected = Params {
             r: 0.8,
@@ -689,7 +666,7 @@ mod tests {
     fn runaway_driving_is_reported_and_pauses() {
         let mut w = Worker::new(small());
         w.reset();
-        w.apply(Command::SetDelta(2.0));
+        w.apply(Command::SetLive(LiveField::Delta, 2.0));
         w.run_for(Duration::from_millis(5), Duration::from_millis(5));
         match w.status() {
             Status::Failed(m) => assert!(m.contains("3/2"), "{m}"),
@@ -699,7 +676,7 @@ mod tests {
         // resuming does not run a failed simulation; a reset does
         w.apply(Command::SetPaused(false));
         assert!(!w.is_running());
-        w.apply(Command::SetDelta(1.0));
+        w.apply(Command::SetLive(LiveField::Delta, 1.0));
         w.apply(Command::Reset(Box::new(small())));
         w.apply(Command::SetPaused(false));
         assert!(w.is_running());
@@ -714,13 +691,13 @@ mod tests {
         w.reset();
         let s = w.snapshot().expect("a failure snapshot");
         assert!(matches!(s.status, Status::Failed(_)), "{:?}", s.status);
-        assert!(s.positions.is_empty());
+        assert!(s.gas.is_empty());
         let mut w = Worker::new(small());
         w.reset();
         w.apply(Command::Reset(Box::new(dense)));
         let s = w.snapshot().unwrap();
         assert!(matches!(s.status, Status::Failed(_)));
-        assert_eq!(s.positions.len(), 100, "the old gas stays on screen");
+        assert_eq!(s.gas.len(), 100, "the old gas stays on screen");
     }
 
     #[test]
@@ -738,7 +715,9 @@ mod tests {
     #[test]
     fn the_thread_publishes_snapshots_and_obeys_commands() {
         let mut h = spawn(small());
-        h.commands.send(Command::SetRestitution(0.7)).unwrap();
+        h.commands
+            .send(Command::SetLive(LiveField::Restitution, 0.7))
+            .unwrap();
         h.commands
             .send(Command::SetColorMode(ColorMode::Speed))
             .unwrap();
@@ -748,7 +727,7 @@ mod tests {
             if let Some(s) = h.snapshots.take()
                 && s.params.r == 0.7
                 && s.color_mode == ColorMode::Speed
-                && s.time > 0.0
+                && s.gas.time > 0.0
             {
                 seen = Some(s);
                 break;
@@ -756,8 +735,8 @@ mod tests {
             std::thread::sleep(Duration::from_millis(5));
         }
         let s = seen.expect("a snapshot with the change arrived");
-        assert_eq!(s.positions.len(), 100);
-        assert_eq!(s.color_data.len(), 100);
+        assert_eq!(s.gas.len(), 100);
+        assert_eq!(s.color_values.len(), 100);
         assert!(s.temperature.is_finite());
         h.stop();
     }

@@ -7,6 +7,7 @@ use egui::{Color32, RichText};
 use egui_plot::{HLine, Legend, Line, Plot, PlotPoints, Points};
 
 use super::simulation_thread::{Command, Snapshot, Status};
+use crate::physics::live::{LIVE, LiveField};
 use crate::physics::{PRESETS, Params};
 use crate::picture::ColorMode;
 
@@ -55,6 +56,8 @@ pub struct Controls {
     pub message: Option<String>,
     /// Frames per second, measured by the window.
     pub fps: f64,
+    /// Number of the last refusal shown.
+    refusals_seen: u64,
 }
 
 impl Controls {
@@ -72,28 +75,27 @@ impl Controls {
             requests: WindowRequests::default(),
             message: None,
             fps: 0.0,
+            refusals_seen: 0,
         }
     }
 
-    /// Sets a live parameter as a slider would (`r`, `delta`, `h_dr`) and
-    /// queues its command; false for an unknown name.
-    pub fn set_live(&mut self, name: &str, value: f64) -> bool {
-        match name {
-            "r" => {
-                self.params.r = value;
-                self.outbox.push(Command::SetRestitution(value));
-            }
-            "delta" => {
-                self.params.delta = value;
-                self.outbox.push(Command::SetDelta(value));
-            }
-            "h_dr" | "h-dr" => {
-                self.params.h_dr = value;
-                self.outbox.push(Command::SetDrivingRate(value));
-            }
-            _ => return false,
+    /// Sets a live parameter as its slider would and queues its command.
+    pub fn set_live(&mut self, field: LiveField, value: f64) {
+        field.set(&mut self.params, value);
+        self.outbox.push(Command::SetLive(field, value));
+    }
+
+    /// Takes in a new snapshot: a command the simulation refused is shown
+    /// as the panel's message, and the panel goes back to the parameters
+    /// the simulation holds.
+    pub fn receive(&mut self, snapshot: &Snapshot) {
+        if let Some((number, message)) = &snapshot.refusal
+            && self.refusals_seen < *number
+        {
+            self.refusals_seen = *number;
+            self.message = Some(message.clone());
+            self.params = snapshot.params.clone();
         }
-        true
     }
 
     /// Handles the keyboard shortcuts.
@@ -146,30 +148,17 @@ impl Controls {
         ui.separator();
 
         ui.label(RichText::new("Live physics").strong());
+        for live in &LIVE {
+            let mut value = live.field.get(&self.params);
+            let slider = egui::Slider::new(&mut value, live.slider.0..=live.slider.1)
+                .text(live.label())
+                .logarithmic(live.logarithmic)
+                .step_by(live.step);
+            if ui.add(slider).on_hover_text(live.help).changed() {
+                self.set_live(live.field, value);
+            }
+        }
         let p = &mut self.params;
-        let mut live: Vec<Command> = Vec::new();
-        if ui
-            .add(egui::Slider::new(&mut p.r, 0.0..=1.0).text("r").step_by(0.001))
-            .on_hover_text("Restitution: the fraction of the approach speed kept in a collision. 1 is elastic, smaller loses more energy.")
-            .changed()
-        {
-            live.push(Command::SetRestitution(p.r));
-        }
-        if ui
-            .add(egui::Slider::new(&mut p.delta, -1.0..=1.45).text("δ").step_by(0.01))
-            .on_hover_text("Driving exponent: kicks grow like |v|^δ. δ = 0 kicks every disk alike; δ = 1 kicks fast disks harder; δ < 0 favours slow disks. From δ = 1.5 on there is no steady state.")
-            .changed()
-        {
-            live.push(Command::SetDelta(p.delta));
-        }
-        if ui
-            .add(egui::Slider::new(&mut p.h_dr, 0.0..=10.0).text("H_dr (1/s)").logarithmic(true))
-            .on_hover_text("Driving rate: how much energy the kicks feed in per second. 0 lets the gas cool freely.")
-            .changed()
-        {
-            live.push(Command::SetDrivingRate(p.h_dr));
-        }
-        self.outbox.extend(live);
 
         ui.separator();
         ui.label(RichText::new("On reset").strong());
@@ -331,7 +320,7 @@ impl Controls {
             .on_hover_text("Measured T, the mean-field steady state T_mf (Eq. 4) and the mean-field solution of Eq. 3 from the last change");
         let history: PlotPoints = s.history.iter().copied().collect();
         let mf = s.params.mean_field();
-        let t_end = s.time.max(s.change[0] + 1e-9);
+        let t_end = s.gas.time.max(s.change[0] + 1e-9);
         let times: Vec<f64> = (0..=100)
             .map(|k| s.change[0] + (t_end - s.change[0]) * k as f64 / 100.0)
             .collect();
@@ -426,7 +415,6 @@ impl Controls {
             }
             Some(s) => {
                 let state = match &s.status {
-                    Status::Starting => "starting",
                     Status::Running => "running",
                     Status::Paused => "paused",
                     Status::Failed(_) => "STOPPED",
@@ -438,13 +426,13 @@ impl Controls {
                 };
                 ui.label(format!(
                     "{state} · t = {:.3} s · T = {:.3e} · {:.3e} collisions/s · real-time × {:.3} · {:.0} fps · TC {} ({tc:.2}%) · N = {}",
-                    s.time,
+                    s.gas.time,
                     s.temperature,
                     s.collisions_per_s,
                     s.real_time_factor,
                     self.fps,
                     s.tc_activations,
-                    s.positions.len()
+                    s.gas.len()
                 ));
             }
         });

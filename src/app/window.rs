@@ -17,10 +17,11 @@ use super::simulation_thread::{Command, SimulationHandle, Snapshot, Status, spaw
 use super::ui::Controls;
 use crate::experiment::files;
 use crate::physics::Params;
-use crate::picture::ColorMode;
-use crate::render::color::{Palette, viridis};
+use crate::physics::live::LiveField;
+use crate::picture::{self, ColorMode};
+use crate::render::color::Palette;
 use crate::render::headless::Readback;
-use crate::render::{DiskRenderer, Rgba, Scene, View};
+use crate::render::{DiskRenderer, Scene, View};
 
 /// How the window is started.
 #[derive(Clone, Debug)]
@@ -33,9 +34,8 @@ pub struct WindowOptions {
     pub frames: Option<u64>,
     /// Save what the window shows as this PNG before stopping.
     pub screenshot: Option<PathBuf>,
-    /// Live changes `(name, value)` applied at the third frame, as the
-    /// sliders would.
-    pub live: Vec<(String, f64)>,
+    /// Live changes applied at the third frame, as the sliders would.
+    pub live: Vec<(LiveField, f64)>,
     /// Large interface.
     pub large: bool,
     /// Projector colours.
@@ -177,7 +177,7 @@ pub fn run_window(options: WindowOptions) -> Result<WindowReport, WindowError> {
             .map(|g| g.adapter.clone())
             .unwrap_or_default(),
         screenshot: app.screenshot_written.clone(),
-        time: latest.map_or(0.0, |s| s.time),
+        time: latest.map_or(0.0, |s| s.gas.time),
         temperature: latest.map_or(f64::NAN, |s| s.temperature),
         real_time_factor: latest.map_or(0.0, |s| s.real_time_factor),
         collisions_per_s: latest.map_or(0.0, |s| s.collisions_per_s),
@@ -305,27 +305,11 @@ impl App {
     fn rebuild_scene(&mut self) {
         let Some(s) = &self.latest else { return };
         let palette = self.palette();
-        let colors: Vec<Rgba> = match s.color_mode {
-            ColorMode::Uniform => vec![palette.disk; s.positions.len()],
-            ColorMode::Speed => s
-                .color_data
-                .iter()
-                .map(|&v| viridis(v / crate::picture::SPEED_SCALE_MAX))
-                .collect(),
-            ColorMode::Structure => s.color_data.iter().map(|&q| viridis(q)).collect(),
-        };
-        let colors = if colors.len() == s.positions.len() {
-            colors
-        } else {
-            vec![palette.disk; s.positions.len()]
-        };
-        self.scene = Some(Scene::new(
-            s.side,
-            s.radius,
-            &s.positions,
-            &colors,
-            palette.background,
-            palette.surround,
+        self.scene = Some(picture::scene(
+            &s.gas,
+            &s.color_values,
+            s.color_mode,
+            &palette,
         ));
         self.scene_dirty = false;
     }
@@ -350,12 +334,13 @@ impl App {
 
     fn frame(&mut self, event_loop: &ActiveEventLoop) {
         if let Some(s) = self.sim.snapshots.take() {
+            self.controls.receive(&s);
             self.latest = Some(s);
             self.scene_dirty = true;
         }
         if self.frames == 2 {
-            for (name, value) in self.options.live.clone() {
-                self.controls.set_live(&name, value);
+            for (field, value) in self.options.live.clone() {
+                self.controls.set_live(field, value);
             }
         }
         self.style();
@@ -624,8 +609,7 @@ fn finish_screenshot(gfx: &Graphics, r: Readback, path: &std::path::Path) -> Res
     let img = r
         .finish(&gfx.device)
         .map_err(|e| format!("screenshot: {e}"))?;
-    let png = crate::cli::encode_png(&img).map_err(|e| format!("screenshot: {e}"))?;
-    files::write_atomically(path, |w| w.write_all(&png)).map_err(|e| e.to_string())
+    files::write_png(path, &img.into()).map_err(|e| e.to_string())
 }
 
 impl ApplicationHandler for App {

@@ -32,11 +32,13 @@ pub struct BenchArgs {
     json: bool,
     /// Time the renderer instead: scene build, render and read-back of
     /// 11025 and 10^6 disks at 1024 and 2048 pixels
+    #[cfg(feature = "gui")]
     #[arg(long)]
     render: bool,
 }
 
 /// One render timing.
+#[cfg(feature = "gui")]
 #[derive(Debug, Serialize)]
 struct RenderResult {
     disks: usize,
@@ -47,6 +49,7 @@ struct RenderResult {
 }
 
 /// Times the headless renderer on square lattices at nu = 0.34.
+#[cfg(feature = "gui")]
 fn bench_render(a: &BenchArgs) -> Result<(), Failure> {
     use crate::render::color::Palette;
     use crate::render::{DiskRenderer, Gpu, Scene, View};
@@ -154,13 +157,17 @@ struct Scene {
     warm_up: f64,
 }
 
+/// The parameters of preset `name`.
+fn preset(name: &str) -> Params {
+    Preset::find(name).expect("preset").params()
+}
+
+/// The scenes, each a preset with overrides.
 fn scenes() -> Vec<Scene> {
+    // Elastic hard disks at T = 1, N disks.
     let elastic = |n: usize| Params {
         n,
-        r: 1.0,
-        h_dr: 0.0,
-        t0: Some(1.0),
-        ..Params::default()
+        ..preset("elastic")
     };
     vec![
         Scene {
@@ -180,12 +187,12 @@ fn scenes() -> Vec<Scene> {
         },
         Scene {
             name: "fig1a",
-            params: Preset::find("fig1a").expect("preset").params(),
+            params: preset("fig1a"),
             warm_up: 2.0,
         },
         Scene {
             name: "homogeneous",
-            params: Preset::find("homogeneous").expect("preset").params(),
+            params: preset("homogeneous"),
             warm_up: 0.5,
         },
     ]
@@ -203,16 +210,9 @@ fn measure(scene: &Scene, target: u64) -> Result<SceneResult, Failure> {
     let clock = Instant::now();
     advance_collisions(&mut sim, target).map_err(|e| fail(e.into()))?;
     let wall_s = clock.elapsed().as_secs_f64();
-    let end = sim.tallies();
-    let collisions = end.counts.collisions - start.counts.collisions;
+    let events = (sim.tallies() - start).counts;
+    let collisions = events.collisions;
     let c = collisions.max(1) as f64;
-    let events = EventCounts {
-        collisions,
-        cell_crossings: end.counts.cell_crossings - start.counts.cell_crossings,
-        kicks: end.counts.kicks - start.counts.kicks,
-        stale: end.counts.stale - start.counts.stale,
-        tc_activations: end.counts.tc_activations - start.counts.tc_activations,
-    };
     Ok(SceneResult {
         scene: scene.name.to_string(),
         n: params.n,
@@ -279,6 +279,7 @@ fn advance_collisions(
 }
 
 pub fn bench(a: &BenchArgs) -> Result<(), Failure> {
+    #[cfg(feature = "gui")]
     if a.render {
         return bench_render(a);
     }

@@ -9,7 +9,7 @@ use clap::Args;
 
 use super::Failure;
 use crate::figures::ensemble::{self, EnsembleError, RunRecord};
-use crate::figures::plan::{self, Budget, FIGURES, FigurePlan};
+use crate::figures::plan::{self, Budget, FigurePlan};
 use crate::figures::report;
 
 /// Flags of `granular-gas figures`.
@@ -111,15 +111,15 @@ pub fn figures(a: &FiguresArgs) -> Result<(), Failure> {
     };
     let names: Vec<&str> = match &a.only {
         Some(n) => {
-            if !FIGURES.contains(&n.as_str()) {
+            if crate::figures::find(n).is_none() {
                 return Err(Failure::Input(format!(
                     "unknown figure {n:?}; the figures are: {}",
-                    FIGURES.join(", ")
+                    crate::figures::names().join(", ")
                 )));
             }
             vec![n.as_str()]
         }
-        None => FIGURES.to_vec(),
+        None => crate::figures::names(),
     };
     let plans: Vec<FigurePlan> = names
         .iter()

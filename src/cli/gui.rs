@@ -9,6 +9,7 @@ use super::snapshot::ColorArg;
 use super::{Failure, SimArgs};
 use crate::app::window::{WindowError, WindowOptions, run_window};
 use crate::experiment::files;
+use crate::physics::live::{LiveField, LiveParameter};
 use crate::picture::{self, ColorMode};
 use crate::render::Gpu;
 use crate::render::color::Palette;
@@ -44,7 +45,7 @@ pub struct GuiArgs {
 /// File the no-display fallback writes.
 pub const FALLBACK_SNAPSHOT: &str = "granular-gas-snapshot.png";
 
-fn parse_live(items: &[String]) -> Result<Vec<(String, f64)>, Failure> {
+fn parse_live(items: &[String]) -> Result<Vec<(LiveField, f64)>, Failure> {
     items
         .iter()
         .map(|item| {
@@ -54,22 +55,16 @@ fn parse_live(items: &[String]) -> Result<Vec<(String, f64)>, Failure> {
             let v: f64 = value.trim().parse().map_err(|_| {
                 Failure::Input(format!("--live {item:?}: {value:?} is not a number"))
             })?;
-            let (ok, range) = match name.trim() {
-                "r" => ((0.0..=1.0).contains(&v), "[0, 1]"),
-                "delta" => (v.is_finite(), "finite"),
-                "h_dr" | "h-dr" => (v.is_finite() && v >= 0.0, "[0, ∞)"),
-                other => {
-                    return Err(Failure::Input(format!(
-                        "--live {other:?}: the live parameters are r, delta and h_dr"
-                    )));
-                }
-            };
-            if !ok {
-                return Err(Failure::Input(format!(
-                    "--live {name} = {v} is outside the allowed range {range}"
-                )));
-            }
-            Ok((name.trim().to_string(), v))
+            let live = LiveParameter::find(name.trim()).ok_or_else(|| {
+                Failure::Input(format!(
+                    "--live {:?}: the live parameters are {}",
+                    name.trim(),
+                    LiveParameter::names().join(", ")
+                ))
+            })?;
+            live.check(v)
+                .map_err(|e| Failure::Input(format!("--live {}={v}: {e}", live.name)))?;
+            Ok((live.field, v))
         })
         .collect()
 }
@@ -141,12 +136,12 @@ pub fn gui(a: &GuiArgs) -> Result<(), Failure> {
             let img =
                 picture::snapshot(&gpu, &out.final_state, color_mode, &palette, 1024, &caption)
                     .map_err(|e| Failure::Input(e.to_string()))?;
-            let png = super::encode_png(&img)
-                .map_err(|e| Failure::Input(format!("PNG encoding failed: {e}")))?;
             let path = PathBuf::from(FALLBACK_SNAPSHOT);
-            files::write_atomically(&path, |w| w.write_all(&png))?;
+            files::write_png(&path, &img.into())?;
+            let shown = std::path::absolute(&path).unwrap_or(path);
             eprintln!(
-                "wrote {FALLBACK_SNAPSHOT}; for more pictures use `granular-gas snapshot --preset NAME --out FILE.png`"
+                "wrote {}; for more pictures use `granular-gas snapshot --preset NAME --out FILE.png`",
+                shown.display()
             );
             Ok(())
         }

@@ -8,13 +8,13 @@
 pub mod args;
 mod bench;
 mod figures;
+#[cfg(feature = "gui")]
 mod gui;
 mod progress;
 mod run;
+#[cfg(feature = "gui")]
 mod snapshot;
 mod tradeoff;
-
-pub use snapshot::encode_png;
 
 use std::process::ExitCode;
 
@@ -39,6 +39,7 @@ with one it runs a headless job.",
 pub struct Cli {
     #[command(subcommand)]
     command: Option<Command>,
+    #[cfg(feature = "gui")]
     #[command(flatten)]
     gui: gui::GuiArgs,
 }
@@ -53,8 +54,17 @@ enum Command {
     #[command(allow_negative_numbers = true)]
     Bench(bench::BenchArgs),
     /// Render a PNG snapshot of the gas (simulated now, or from a saved state)
+    #[cfg(feature = "gui")]
     #[command(allow_negative_numbers = true)]
     Snapshot(Box<snapshot::SnapshotArgs>),
+    /// Render a PNG snapshot of the gas (not in this build: it has no renderer)
+    #[cfg(not(feature = "gui"))]
+    #[command(disable_help_flag = true)]
+    Snapshot {
+        /// Ignored: the build has no renderer.
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true, hide = true)]
+        rest: Vec<String>,
+    },
     /// Reproduce the paper's measurements: ensembles, fits, charts (resumable, shardable)
     Figures(figures::FiguresArgs),
     /// Chart speed against accuracy: mean-field theory, the event-driven engine over its
@@ -63,6 +73,11 @@ enum Command {
     /// List the presets named after the paper's figures
     Presets,
 }
+
+/// What a build without the renderer and the window says about itself.
+#[cfg(not(feature = "gui"))]
+pub const HEADLESS: &str = "it was built with --no-default-features (no `gui` feature); \
+    build with the default features for the window, snapshots and bench --render";
 
 /// A failure, with the exit status it maps to.
 #[derive(Debug)]
@@ -92,11 +107,22 @@ impl Failure {
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
+        #[cfg(feature = "gui")]
         None => gui::gui(&cli.gui),
+        #[cfg(not(feature = "gui"))]
+        None => Err(Failure::Input(format!(
+            "this build has no window: {HEADLESS}; the subcommands run, figures, tradeoff, bench \
+             and presets work headless (see --help)"
+        ))),
         Some(command) => match command {
             Command::Run(a) => run::run(&a),
             Command::Bench(a) => bench::bench(&a),
+            #[cfg(feature = "gui")]
             Command::Snapshot(a) => snapshot::snapshot(&a),
+            #[cfg(not(feature = "gui"))]
+            Command::Snapshot { .. } => Err(Failure::Input(format!(
+                "snapshot needs the renderer, which this build lacks: {HEADLESS}"
+            ))),
             Command::Figures(a) => figures::figures(&a),
             Command::Tradeoff(a) => tradeoff::tradeoff(&a),
             Command::Presets => {

@@ -6,8 +6,7 @@ use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use crate::experiment::run::{self, Progress, RunError, RunOutput};
-use crate::physics::Params;
+use crate::experiment::run::Progress;
 
 /// A progress bar that shows itself after two seconds, on a terminal.
 pub struct Bar {
@@ -59,10 +58,14 @@ impl Bar {
     }
 }
 
-/// Runs `params` with a progress bar.
-pub fn run_with_progress(params: &Params) -> Result<RunOutput, RunError> {
+/// Runs `params` with a progress bar (for the pictures of `snapshot` and
+/// the window's headless fallback).
+#[cfg(feature = "gui")]
+pub fn run_with_progress(
+    params: &crate::physics::Params,
+) -> Result<crate::experiment::run::RunOutput, crate::experiment::run::RunError> {
     let mut bar = Bar::new(params.t_end);
-    let out = run::run(params, &mut |p| bar.update(p));
+    let out = crate::experiment::run::run(params, &mut |p| bar.update(p));
     bar.finish();
     out
 }

@@ -5,12 +5,11 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::{Failure, SimArgs};
+use crate::experiment::checkpoint::{self, CheckpointError, CheckpointObserver};
 use crate::experiment::files::{self, FileError};
-use std::time::Instant;
-
-use crate::experiment::checkpoint::{self, CheckpointError};
-use crate::experiment::run::{Progress, Report, RunError, RunState};
-use crate::experiment::trajectory::TrajectoryWriter;
+use crate::experiment::run::{Observer, Report, RunError, RunState};
+use crate::experiment::trajectory::{TrajectoryObserver, TrajectoryWriter};
+use crate::physics::Simulation;
 
 /// Flags of `granular-gas run`.
 #[derive(Args, Debug)]
@@ -81,7 +80,6 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
     for path in outputs.into_iter().flatten() {
         files::check_writable(path)?;
     }
-    let started = Instant::now();
     let mut state = match &a.resume {
         Some(path) => {
             let state = checkpoint::load(path)?;
@@ -112,64 +110,31 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
     {
         files::check_writable(p)?;
     }
-    let mut trajectory = match (&a.trajectory, &a.resume) {
+    let writer = match (&a.trajectory, &a.resume) {
         (Some(p), None) => Some(TrajectoryWriter::create(p)?),
         (Some(p), Some(_)) if p.exists() => Some(TrajectoryWriter::resume(p, state.time())?),
         (Some(p), Some(_)) => Some(TrajectoryWriter::create(p)?),
         (None, _) => None,
     };
-    // next frame and checkpoint times: the multiples of their intervals
-    // after now (a fresh run also writes the frame at t = 0)
-    // Times are k·dt with an integer k (never sums of dt, which drift), so
-    // a resumed run hits the same instants as an uninterrupted one.
-    let tol = 1e-9;
-    let index_after = |dt: f64, t: f64| (t / dt + tol).floor() as u64 + 1;
-    let mut frame_k = every.map(|dt| {
-        if a.resume.is_none() {
-            0
-        } else {
-            index_after(dt, state.time())
-        }
-    });
-    let mut checkpoint_k = checkpoint_every.map(|dt| index_after(dt, state.time()));
-    let mut bar = super::progress::Bar::new(t_end);
-    loop {
-        // frames falling before the next sample are written at their own time
-        while let (Some(k), Some(dt), Some(w)) = (frame_k, every, trajectory.as_mut()) {
-            let tf = k as f64 * dt;
-            let next_sample = state.next_sample_time().unwrap_or(t_end);
-            if tf > next_sample + tol * dt || tf > t_end + tol * dt {
-                break;
-            }
-            state
-                .sim
-                .advance_to(tf.min(t_end))
-                .map_err(RunError::from)?;
-            w.write_frame(&state.current(), state.frame_info())?;
-            frame_k = Some(k + 1);
-        }
-        if state.is_done() {
-            break;
-        }
-        state.step()?;
-        bar.update(Progress::Running(state.time()));
-        if let (Some(k), Some(dt), Some(path)) = (checkpoint_k, checkpoint_every, &a.checkpoint)
-            && state.time() >= k as f64 * dt - tol * dt
-        {
-            // frames before the checkpoint reach the disk before it does
-            if let Some(w) = trajectory.as_mut() {
-                w.sync()?;
-            }
-            let elapsed = started.elapsed().as_secs_f64();
-            state.add_wall_time(elapsed);
-            let saved = checkpoint::save(path, &state);
-            state.add_wall_time(-elapsed);
-            saved?;
-            checkpoint_k = Some(index_after(dt, state.time()));
-        }
+    let mut trajectory = writer
+        .zip(every)
+        .map(|(w, dt)| TrajectoryObserver::new(w, dt));
+    let mut checkpoints = a
+        .checkpoint
+        .as_deref()
+        .zip(checkpoint_every)
+        .map(|(path, dt)| CheckpointObserver::new(path, dt));
+    let mut observers: Vec<&mut dyn Observer<Simulation>> = Vec::new();
+    if let Some(t) = trajectory.as_mut() {
+        observers.push(t);
     }
+    if let Some(c) = checkpoints.as_mut() {
+        observers.push(c);
+    }
+    let mut bar = super::progress::Bar::new(t_end);
+    state.drive(&mut observers, &mut |p| bar.update(p))?;
     bar.finish();
-    let out = state.finish(started.elapsed().as_secs_f64());
+    let out = state.finish();
 
     if let Some(p) = &a.trace {
         files::write_trace(p, &out.trace)?;

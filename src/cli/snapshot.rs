@@ -129,8 +129,7 @@ pub fn snapshot(a: &SnapshotArgs) -> Result<(), Failure> {
     };
     let img = picture::snapshot(&gpu, &state, a.color.into(), &palette, a.size, &caption)
         .map_err(|e| Failure::Input(e.to_string()))?;
-    let png = encode_png(&img).map_err(|e| Failure::Input(format!("PNG encoding failed: {e}")))?;
-    files::write_atomically(&a.out, |w| w.write_all(&png))?;
+    files::write_png(&a.out, &img.into())?;
     eprintln!(
         "wrote {} ({} × {} pixels, {} disks)",
         a.out.display(),
@@ -139,20 +138,4 @@ pub fn snapshot(a: &SnapshotArgs) -> Result<(), Failure> {
         state.positions.len()
     );
     Ok(())
-}
-
-/// PNG bytes of `img`, as small as its content allows: grey when every
-/// pixel is grey (the uniform mode), else RGB; the alpha channel is always
-/// opaque and is dropped.
-pub fn encode_png(img: &image::RgbaImage) -> image::ImageResult<Vec<u8>> {
-    let grey = img.pixels().all(|p| p.0[0] == p.0[1] && p.0[1] == p.0[2]);
-    let dynamic = image::DynamicImage::ImageRgba8(img.clone());
-    let converted = if grey {
-        image::DynamicImage::ImageLuma8(dynamic.to_luma8())
-    } else {
-        image::DynamicImage::ImageRgb8(dynamic.to_rgb8())
-    };
-    let mut png = Vec::new();
-    converted.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)?;
-    Ok(png)
 }

@@ -22,12 +22,13 @@ use std::path::{Path, PathBuf};
 use thiserror::Error;
 
 use super::files::{self, FileError};
-use super::run::RunState;
+use super::run::{Observer, RunError, RunState, Schedule};
+use crate::physics::Simulation;
 
 /// Magic bytes at the start of every checkpoint.
 pub const MAGIC: &[u8; 8] = b"GGCHKPT\n";
 /// Version of the layout and payload; files of other versions are refused.
-pub const FORMAT_VERSION: u32 = 3;
+pub const FORMAT_VERSION: u32 = 4;
 const HEADER: usize = 8 + 4 + 8 + 4;
 
 /// What is wrong with a checkpoint file.
@@ -147,6 +148,40 @@ pub fn save(path: &Path, state: &RunState) -> Result<(), CheckpointError> {
     let bytes = encode(state);
     files::write_atomically(path, |w| w.write_all(&bytes))?;
     Ok(())
+}
+
+/// Checkpoints as an output of the run driver: the state saved to one file,
+/// replaced each time, after the first sample at or past each `k·every`
+/// seconds after switch-on.
+pub struct CheckpointObserver {
+    path: PathBuf,
+    every: f64,
+}
+
+impl CheckpointObserver {
+    /// Checkpoints into `path` every `every` seconds of simulated time.
+    pub fn new(path: &Path, every: f64) -> Self {
+        CheckpointObserver {
+            path: path.to_path_buf(),
+            every,
+        }
+    }
+}
+
+impl Observer<Simulation> for CheckpointObserver {
+    fn schedule(&self) -> Schedule {
+        Schedule::AfterSamples(self.every)
+    }
+
+    /// Saves the state with the wall-clock time of this process so far
+    /// added to its clock, so that a resumed run reports the time of all
+    /// its segments.
+    fn observe(&mut self, run: &mut RunState, wall_s: f64) -> Result<(), RunError> {
+        run.add_wall_time(wall_s);
+        let saved = save(&self.path, run);
+        run.add_wall_time(-wall_s);
+        saved.map_err(|e| RunError::Output(e.to_string()))
+    }
 }
 
 /// Reads the checkpoint at `path`.

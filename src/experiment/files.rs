@@ -7,8 +7,9 @@ use std::path::{Path, PathBuf};
 
 use thiserror::Error;
 
-use super::run::{FinalState, TraceRow};
+use super::run::TraceRow;
 use crate::analysis::histogram::Histogram;
+use crate::physics::GasState;
 
 /// A file could not be written or read.
 #[derive(Debug, Error)]
@@ -134,7 +135,7 @@ pub fn write_trace(path: &Path, trace: &[TraceRow]) -> Result<(), FileError> {
 
 /// Writes the final state: header comments with the box side, then
 /// `x,y,vx,vy` in SI units, one row per disk.
-pub fn write_dump(path: &Path, state: &FinalState) -> Result<(), FileError> {
+pub fn write_dump(path: &Path, state: &GasState) -> Result<(), FileError> {
     write_atomically(path, |w| {
         writeln!(w, "# granular-gas state")?;
         writeln!(w, "# box_side_m = {}", state.side)?;
@@ -150,7 +151,7 @@ pub fn write_dump(path: &Path, state: &FinalState) -> Result<(), FileError> {
 
 /// Reads a state written by [`write_dump`]. A missing radius defaults to
 /// 1 mm (the paper's), a missing time to 0.
-pub fn read_dump(path: &Path) -> Result<FinalState, FileError> {
+pub fn read_dump(path: &Path) -> Result<GasState, FileError> {
     let text = fs::read_to_string(path).map_err(|source| FileError::Io {
         path: path.to_path_buf(),
         source,
@@ -218,13 +219,36 @@ pub fn read_dump(path: &Path) -> Result<FinalState, FileError> {
     if positions.is_empty() {
         return Err(bad(1, "no disks".into()));
     }
-    Ok(FinalState {
+    Ok(GasState {
         side,
         radius,
         time,
         positions,
         velocities,
     })
+}
+
+/// Writes `image` as a PNG file, atomically, as small as its content
+/// allows: grey when every pixel is grey (the uniform colour mode, the
+/// paper's black and white), else RGB; an alpha channel is dropped (every
+/// picture this program makes is opaque). The one PNG writer of the
+/// program: snapshots, screenshots and charts.
+pub fn write_png(path: &Path, image: &image::DynamicImage) -> Result<(), FileError> {
+    let rgb = image.to_rgb8();
+    let grey = rgb.pixels().all(|p| p.0[0] == p.0[1] && p.0[1] == p.0[2]);
+    let converted = if grey {
+        image::DynamicImage::ImageLuma8(image.to_luma8())
+    } else {
+        image::DynamicImage::ImageRgb8(rgb)
+    };
+    let mut png = Vec::new();
+    converted
+        .write_to(&mut io::Cursor::new(&mut png), image::ImageFormat::Png)
+        .map_err(|e| FileError::Io {
+            path: path.to_path_buf(),
+            source: io::Error::other(e),
+        })?;
+    write_atomically(path, |w| w.write_all(&png))
 }
 
 /// Writes the velocity histogram: `v_lo,v_hi,count,density` (m/s, s/m).
@@ -258,7 +282,7 @@ mod tests {
     #[test]
     fn dump_round_trips() {
         let d = tmpdir("dump");
-        let s = FinalState {
+        let s = GasState {
             side: 0.05,
             radius: 1e-3,
             time: 2.5,

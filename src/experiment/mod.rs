@@ -1,8 +1,11 @@
 //! Experiments built on the physics core and the analysis layer: the
-//! paper's run protocol with its measurements, and the files they write.
+//! paper's run protocol and its driver, the measurements of a finished run,
+//! and the files they write.
 
 pub mod checkpoint;
+pub mod dynamics;
 pub mod files;
+pub mod report;
 pub mod run;
 pub mod soft_run;
 pub mod tradeoff;

@@ -1,11 +1,19 @@
-//! One measured run, following the paper's protocol:
+//! The run driver: one measured run, following the paper's protocol, for
+//! either dynamics ([`Dynamics`]: the event-driven engine or the soft
+//! disks):
 //!
 //! 1. disks on a lattice with Maxwellian velocities at `T0`, zero momentum;
 //! 2. elastic, undriven equilibration for `t_equil` (melts the lattice);
-//! 3. dissipation (`r`, TC model) and driving switch on; the clock restarts at 0;
+//! 3. dissipation (`r`, TC model) and driving switch on ([`Settings`]); the
+//!    clock restarts at 0;
 //! 4. the temperature is sampled every `sample` seconds up to `t_end`; after
 //!    the transient, the steady-state window collects `T_eq`, the collision
 //!    frequency, the pressure and the velocity distribution.
+//!
+//! The driver ([`RunState::drive`]) owns the schedule of every output: the
+//! trace samples and the window's histogram are its own; trajectory frames
+//! and checkpoints are [`Observer`]s passed to it, each called at its own
+//! times. What the finished run measured is in [`super::report`].
 
 use std::time::Instant;
 
@@ -14,23 +22,27 @@ use rand_pcg::Pcg64Mcg;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-use crate::analysis::blocking::{BlockEstimate, block_average};
-use crate::analysis::histogram::{Histogram, MomentSummary, Moments};
+use super::dynamics::Dynamics;
+use crate::analysis::histogram::{Histogram, Moments};
 use crate::analysis::structure::{crystalline_fraction, local_hexatic_order};
-use crate::physics::driving::Driving;
 use crate::physics::initial::{InitError, Lattice, lattice_positions, maxwellian_velocities};
 use crate::physics::params::{ParamError, Params};
-use crate::physics::theory;
-use crate::physics::{EngineError, EventCounts, Geometry, Simulation, Tallies};
+use crate::physics::settings::Settings;
+use crate::physics::soft_disks::SoftError;
+use crate::physics::{EngineError, GasState, Geometry, Simulation};
 
-/// Runaway heating is declared above this multiple of `max(T0, T_mf)`.
-pub const RUNAWAY_FACTOR: f64 = 1e4;
+pub use super::report::{Derived, EnergyBalance, Report, RunOutput, Window};
 
 /// Bins of the velocity histogram, over ±`HISTOGRAM_HALF_WIDTH` thermal speeds.
 pub const HISTOGRAM_BINS: usize = 400;
 /// Half-width of the velocity histogram, in units of `sqrt(T) v_r` at the
 /// start of the steady-state window.
 pub const HISTOGRAM_HALF_WIDTH: f64 = 16.0;
+/// Slices of the equilibration (each reports progress).
+const EQUILIBRATION_STEPS: u32 = 20;
+/// Relative tolerance on times that should coincide (a sample and the end
+/// of the transient, a frame and a sample).
+const TIME_TOLERANCE: f64 = 1e-9;
 
 /// Why a run did not produce a report.
 #[derive(Debug, Error, Clone, PartialEq)]
@@ -44,6 +56,13 @@ pub enum RunError {
     /// The engine stopped (runaway heating, collapse).
     #[error("{0}")]
     Engine(#[from] EngineError),
+    /// The soft-disk integrator stopped (step too long, pass-through,
+    /// blow-up).
+    #[error("{0}")]
+    Soft(#[from] SoftError),
+    /// An output (trajectory frame, checkpoint) could not be written.
+    #[error("{0}")]
+    Output(String),
 }
 
 /// Where a run is, for progress displays.
@@ -80,144 +99,9 @@ pub struct TraceRow {
     pub injected: f64,
 }
 
-/// The disks at the end of a run.
-#[derive(Clone, Debug, PartialEq)]
-pub struct FinalState {
-    /// Box side, m.
-    pub side: f64,
-    /// Disk radius, m.
-    pub radius: f64,
-    /// Time after switch-on, s.
-    pub time: f64,
-    /// Positions in `[0, L)²`, m.
-    pub positions: Vec<[f64; 2]>,
-    /// Velocities, m/s.
-    pub velocities: Vec<[f64; 2]>,
-}
-
-/// Quantities derived from the parameters.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Derived {
-    /// Box side L, m.
-    pub side: f64,
-    /// Box side in disk diameters.
-    pub side_diameters: f64,
-    /// Number density n, m⁻².
-    pub number_density: f64,
-    /// Cells per box side.
-    pub cells_per_side: usize,
-    /// Starting lattice.
-    pub lattice: &'static str,
-    /// Contact value g(ν).
-    pub g: f64,
-    /// `G_r` of Eq. (3), s⁻¹.
-    pub g_r: f64,
-    /// `A = (1 - r²)/4`.
-    pub dissipation_a: f64,
-    /// Driving temperature `T_dr = H_dr / f_dr`.
-    pub t_dr: f64,
-    /// Per-component standard deviation of the kick noise ξ.
-    pub kick_std: f64,
-    /// Mean-field linear relaxation rate, s⁻¹ (steady states only).
-    pub relaxation_rate: Option<f64>,
-    /// Enskog compressibility factor `1 + 2 ν g(ν)` of the elastic gas.
-    pub z_enskog: f64,
-}
-
-/// The steady-state averaging window.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct Window {
-    /// Start, s after switch-on.
-    pub start: f64,
-    /// End, s.
-    pub end: f64,
-    /// Temperature samples (interval averages) in it.
-    pub samples: usize,
-    /// The block-averaging estimate of the mean temperature.
-    pub blocking: Option<BlockEstimate>,
-}
-
-/// Energy bookkeeping over the run after switch-on, J.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct EnergyBalance {
-    /// Kinetic energy at switch-on.
-    pub initial: f64,
-    /// Kinetic energy at the end.
-    pub final_: f64,
-    /// Lost in collisions.
-    pub dissipated: f64,
-    /// Put in by kicks.
-    pub injected: f64,
-    /// `|(final - initial) - (injected - dissipated)|` relative to the
-    /// largest of the four: round-off only.
-    pub relative_residual: f64,
-}
-
-/// Everything a run measured.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Report {
-    /// Every parameter used, defaults resolved.
-    pub params: Params,
-    /// Quantities derived from them.
-    pub derived: Derived,
-    /// Simulated time after switch-on, s.
-    pub t_end: f64,
-    /// Collisions after switch-on.
-    pub collisions: u64,
-    /// Collisions during equilibration.
-    pub equilibration_collisions: u64,
-    /// Wall-clock time of the whole run, s.
-    pub wall_s: f64,
-    /// All collisions (equilibration included) per wall-clock second.
-    pub collisions_per_s: f64,
-    /// Steady-state mean temperature (stationary runs only).
-    pub t_eq: Option<f64>,
-    /// Its standard error, by block averaging.
-    pub t_eq_err: Option<f64>,
-    /// Time-averaged temperature over the window, stationary or not.
-    pub t_mean: Option<f64>,
-    /// Mean-field temperature, Eq. (4), where a steady state exists.
-    pub t_mf: Option<f64>,
-    /// `t_eq / t_mf`.
-    pub t_ratio: Option<f64>,
-    /// Measured collision frequency per disk over the window, s⁻¹.
-    pub omega_measured: Option<f64>,
-    /// Enskog collision frequency at the window's mean temperature, s⁻¹.
-    pub omega_enskog: Option<f64>,
-    /// Compressibility factor `Z = P/(n kT)` from the collision virial over the window.
-    pub z: Option<f64>,
-    /// Collisions the TC model made elastic, after switch-on.
-    pub tc_activations: u64,
-    /// Largest overlap at a collision, as a fraction of the diameter.
-    pub max_overlap: f64,
-    /// The steady-state window.
-    pub window: Window,
-    /// Event counts after switch-on.
-    pub events: EventCounts,
-    /// Energy bookkeeping after switch-on.
-    pub energy: EnergyBalance,
-    /// Total momentum at the end over `N m sqrt(2T) v_r`.
-    pub momentum_relative: f64,
-    /// Moments of `v_x` over the window, m/s.
-    pub vx: Option<MomentSummary>,
-}
-
-/// A finished run: its report, trace, velocity histogram and final state.
-#[derive(Clone, Debug)]
-pub struct RunOutput {
-    /// The measurements.
-    pub report: Report,
-    /// Temperature trace.
-    pub trace: Vec<TraceRow>,
-    /// Histogram of `v_x` over the window (m/s), if the window has samples.
-    pub histogram: Option<Histogram>,
-    /// The disks at `t_end`.
-    pub final_state: FinalState,
-}
-
 /// The initial state of `params` (validated): lattice positions (m),
 /// Maxwellian velocities (m/s) at the starting temperature, the geometry,
-/// and the generator that goes on to drive the kicks. Both methods, the
+/// and the generator that goes on to drive the kicks. Both dynamics, the
 /// engine and the soft disks, start from it.
 pub struct InitialState {
     /// Positions, m.
@@ -265,28 +149,23 @@ pub fn initial_simulation(params: &Params) -> Result<(Simulation, Lattice), RunE
     ))
 }
 
-/// Equilibrates `sim` elastically for `params`' equilibration time, then
-/// switches on dissipation, the TC model and the driving, and restarts the
-/// clock. Reports progress of the equilibration.
-pub fn equilibrate_and_switch_on(
-    sim: &mut Simulation,
+/// Equilibrates `gas` elastically for `params`' equilibration time, then
+/// switches on the settings of `params` (dissipation, the TC model, the
+/// driving, the runaway limit) and restarts the clock. Reports progress of
+/// the equilibration.
+pub fn equilibrate_and_switch_on<D: Dynamics>(
+    gas: &mut D,
     params: &Params,
     progress: &mut dyn FnMut(Progress),
 ) -> Result<(), RunError> {
     let t_equil = params.equilibration_time();
-    let steps = 20;
-    for k in 1..=steps {
-        sim.advance_to(t_equil * k as f64 / steps as f64)?;
-        progress(Progress::Equilibrating(k as f64 / steps as f64));
+    let steps = EQUILIBRATION_STEPS as f64;
+    for k in 1..=EQUILIBRATION_STEPS {
+        gas.advance_to(t_equil * k as f64 / steps)?;
+        progress(Progress::Equilibrating(k as f64 / steps));
     }
-    sim.set_restitution(params.r);
-    sim.set_tc_duration(params.t_c);
-    sim.set_driving(Driving::from_params(params));
-    sim.restart_clock();
-    let t_ref = params
-        .start_temperature()
-        .max(params.mean_field().steady_temperature().unwrap_or(0.0));
-    sim.set_runaway_limit(RUNAWAY_FACTOR * t_ref);
+    let settings = Settings::new(params, gas.temperature());
+    gas.switch_on(&settings);
     Ok(())
 }
 
@@ -301,47 +180,94 @@ pub fn resolved(params: &Params) -> Params {
     }
 }
 
-/// The crystalline fraction of the disks of `sim` now.
-fn crystal(sim: &Simulation) -> f64 {
-    let g = sim.geometry();
+/// The crystalline fraction of `gas` now.
+fn crystal<D: Dynamics>(gas: &D, geometry: Geometry) -> f64 {
     crystalline_fraction(&local_hexatic_order(
-        &sim.positions(),
-        g.side,
-        2.0 * g.radius,
+        &gas.positions(),
+        geometry.side,
+        2.0 * geometry.radius,
     ))
 }
 
+/// When an [`Observer`] wants to see the run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Schedule {
+    /// At the instants `k·dt` (s after switch-on), each exactly: the gas is
+    /// advanced to it between two samples (trajectory frames). A fresh run
+    /// includes `t = 0`; a resumed one the instants after its time.
+    Instants(f64),
+    /// Right after the first sample at or past each `k·dt`, where the run
+    /// is at a sample boundary and a saved state resumes bit for bit
+    /// (checkpoints).
+    AfterSamples(f64),
+}
+
+impl Schedule {
+    /// Its interval, s.
+    fn interval(self) -> f64 {
+        match self {
+            Schedule::Instants(dt) | Schedule::AfterSamples(dt) => dt,
+        }
+    }
+}
+
+/// An output written while the run goes (trajectory frames, checkpoints),
+/// called by [`RunState::drive`] at the times of its [`Schedule`].
+pub trait Observer<D: Dynamics> {
+    /// When it is called.
+    fn schedule(&self) -> Schedule;
+    /// Called at each of its times; `wall_s` is the wall-clock time of the
+    /// run so far in this process, s (without earlier segments).
+    fn observe(&mut self, run: &mut RunState<D>, wall_s: f64) -> Result<(), RunError>;
+    /// Writes out what it holds. The driver flushes every observer before
+    /// it calls one on [`Schedule::AfterSamples`], so that a checkpoint is
+    /// preceded on disk by every frame before it.
+    fn flush(&mut self) -> Result<(), RunError> {
+        Ok(())
+    }
+}
+
 /// A run in progress: everything needed to go on sampling and to report,
-/// serialisable as a whole (checkpoints: a restored state continues the run
-/// bit for bit).
+/// serialisable as a whole for the event-driven engine (checkpoints: a
+/// restored state continues the run bit for bit).
 #[derive(Clone, Debug, Serialize, Deserialize)]
-pub struct RunState {
+#[serde(bound(
+    serialize = "D: Serialize, D::Tallies: Serialize",
+    deserialize = "D: Deserialize<'de>, D::Tallies: Deserialize<'de>"
+))]
+pub struct RunState<D: Dynamics = Simulation> {
     /// Parameters, defaults resolved.
     pub params: Params,
-    lattice: Lattice,
-    /// The engine.
-    pub sim: Simulation,
-    equilibration_collisions: u64,
-    on: Tallies,
-    e_initial: f64,
+    pub(super) lattice: Lattice,
+    /// The gas.
+    pub sim: D,
+    /// Tallies at switch-on.
+    pub(super) on: D::Tallies,
+    /// Kinetic plus stored energy at switch-on, J.
+    pub(super) e_initial: f64,
     times: Vec<f64>,
     ode: Vec<f64>,
     /// Samples taken so far (rows of the trace after the first).
     next: usize,
-    trace: Vec<TraceRow>,
-    window: Option<(f64, Tallies)>,
-    steady: Vec<f64>,
-    histogram: Option<Histogram>,
-    moments: Moments,
-    last: Tallies,
+    pub(super) trace: Vec<TraceRow>,
+    /// Start of the steady-state window (s) and the tallies there.
+    pub(super) window: Option<(f64, D::Tallies)>,
+    /// Interval-averaged temperatures of the window.
+    pub(super) steady: Vec<f64>,
+    pub(super) histogram: Option<Histogram>,
+    pub(super) moments: Moments,
+    last: D::Tallies,
     last_t: f64,
-    /// Wall-clock seconds spent in earlier segments (before a resume).
-    wall_before: f64,
+    /// Wall-clock seconds spent on the run so far (all segments before a
+    /// resume, and this process's building and equilibration).
+    pub(super) wall_s: f64,
 }
 
-impl RunState {
-    /// Builds, equilibrates and switches on the gas of `params`.
+impl RunState<Simulation> {
+    /// Builds, equilibrates and switches on the event-driven gas of
+    /// `params`.
     pub fn start(params: &Params, progress: &mut dyn FnMut(Progress)) -> Result<Self, RunError> {
+        let started = Instant::now();
         params.validate()?;
         if params.is_runaway_driving() {
             return Err(EngineError::UnstableDriving {
@@ -350,9 +276,28 @@ impl RunState {
             .into());
         }
         let params = resolved(params);
-        let (mut sim, lattice) = initial_simulation(&params)?;
+        let (sim, lattice) = initial_simulation(&params)?;
+        Self::start_with(params, lattice, sim, started, progress)
+    }
+}
+
+impl<D: Dynamics> RunState<D> {
+    /// Equilibrates and switches on `sim`, the initial state of `params`
+    /// (resolved), started at `started` on the wall clock.
+    pub fn start_with(
+        params: Params,
+        lattice: Lattice,
+        mut sim: D,
+        started: Instant,
+        progress: &mut dyn FnMut(Progress),
+    ) -> Result<Self, RunError> {
         equilibrate_and_switch_on(&mut sim, &params, progress)?;
-        let equilibration_collisions = sim.tallies().counts.collisions;
+        let geometry = Geometry {
+            side: params.side(),
+            radius: params.a,
+            mass: params.m,
+            v_r: params.v_r,
+        };
         let mf = params.mean_field();
         let unit = sim.energy_unit();
         let dt = params.sample_interval();
@@ -360,8 +305,9 @@ impl RunState {
         let samples = ((t_end / dt) - 1e-9).ceil().max(1.0) as usize;
         let times: Vec<f64> = (1..=samples).map(|k| (k as f64 * dt).min(t_end)).collect();
         let on = sim.tallies();
-        let e_initial = sim.kinetic_energy();
-        let t_start = e_initial / unit;
+        let kinetic = sim.kinetic_energy();
+        let e_initial = kinetic + sim.stored_energy();
+        let t_start = kinetic / unit;
         let mut ode_times = vec![0.0];
         ode_times.extend_from_slice(&times);
         let ode = mf.solve(t_start, &ode_times);
@@ -372,8 +318,8 @@ impl RunState {
             collisions: 0,
             t_mf_ode: ode[0],
             t_interval: t_start,
-            crystal_fraction: crystal(&sim),
-            kinetic_energy: e_initial,
+            crystal_fraction: crystal(&sim, geometry),
+            kinetic_energy: kinetic,
             dissipated: 0.0,
             injected: 0.0,
         });
@@ -382,7 +328,6 @@ impl RunState {
             params,
             lattice,
             sim,
-            equilibration_collisions,
             on,
             e_initial,
             times,
@@ -395,7 +340,7 @@ impl RunState {
             moments: Moments::default(),
             last: on,
             last_t: 0.0,
-            wall_before: 0.0,
+            wall_s: started.elapsed().as_secs_f64(),
         })
     }
 
@@ -404,29 +349,29 @@ impl RunState {
         self.sim.time()
     }
 
+    /// The geometry of the gas.
+    fn geometry(&self) -> Geometry {
+        Geometry {
+            side: self.params.side(),
+            radius: self.params.a,
+            mass: self.params.m,
+            v_r: self.params.v_r,
+        }
+    }
+
     /// Time of the next sample, if any is left.
     pub fn next_sample_time(&self) -> Option<f64> {
         self.times.get(self.next).copied()
     }
 
     /// The disks now.
-    pub fn current(&self) -> FinalState {
-        FinalState {
-            side: self.params.side(),
-            radius: self.params.a,
-            time: self.sim.time(),
-            positions: self.sim.positions(),
-            velocities: self.sim.velocities(),
-        }
+    pub fn current(&self) -> GasState {
+        self.sim.state()
     }
 
-    /// Time, temperature and collisions now, for trajectory frames.
-    pub fn frame_info(&self) -> crate::experiment::trajectory::FrameInfo {
-        crate::experiment::trajectory::FrameInfo {
-            time: self.sim.time(),
-            temperature: self.sim.temperature(),
-            collisions: self.sim.tallies().counts.collisions - self.on.counts.collisions,
-        }
+    /// Collisions since switch-on.
+    pub fn collisions(&self) -> u64 {
+        D::collisions(&(self.sim.tallies() - self.on))
     }
 
     /// Whether every sample has been taken.
@@ -439,37 +384,38 @@ impl RunState {
         &self.trace
     }
 
-    /// Adds wall-clock time spent on this run elsewhere (before a resume).
+    /// Adds wall-clock time spent on this run elsewhere, s.
     pub fn add_wall_time(&mut self, seconds: f64) {
-        self.wall_before += seconds;
+        self.wall_s += seconds;
     }
 
-    /// Wall-clock seconds spent in earlier segments.
-    pub fn wall_time_before(&self) -> f64 {
-        self.wall_before
-    }
-
-    /// Advances to the next sample time and records it.
+    /// Advances to the next sample time and records it: a row of the
+    /// trace, and inside the window the interval average of T, the
+    /// histogram of `v_x` and its moments.
     pub fn step(&mut self) -> Result<(), RunError> {
         let Some(&t) = self.times.get(self.next) else {
             return Ok(());
         };
         let k = self.next;
+        let geometry = self.geometry();
         let sim = &mut self.sim;
         sim.advance_to(t)?;
         let unit = sim.energy_unit();
         let now = sim.tallies();
-        let t_interval = (now.energy_time - self.last.energy_time) / ((t - self.last_t) * unit);
+        let since_last = D::energy_sums(&(now - self.last));
+        let since_on = D::energy_sums(&(now - self.on));
+        let t_now = sim.time();
+        let t_interval = since_last.energy_time / ((t_now - self.last_t) * unit);
         self.trace.push(TraceRow {
             t,
             temperature: sim.temperature(),
-            collisions: now.counts.collisions - self.on.counts.collisions,
+            collisions: D::collisions(&(now - self.on)),
             t_mf_ode: self.ode[k + 1],
             t_interval,
-            crystal_fraction: crystal(sim),
+            crystal_fraction: crystal(sim, geometry),
             kinetic_energy: sim.kinetic_energy(),
-            dissipated: now.dissipated - self.on.dissipated,
-            injected: now.injected - self.on.injected,
+            dissipated: since_on.dissipated,
+            injected: since_on.injected,
         });
         let t_end = self.params.t_end;
         if self.window.is_some() {
@@ -479,147 +425,94 @@ impl RunState {
                 let w = HISTOGRAM_HALF_WIDTH * sim.temperature().sqrt() * v_r;
                 Histogram::new(-w, w, HISTOGRAM_BINS)
             });
-            for d in sim.disks() {
-                h.add(d.vel[0]);
-                self.moments.add(d.vel[0]);
+            for v in sim.velocities() {
+                h.add(v[0]);
+                self.moments.add(v[0]);
             }
         } else if t >= self.params.transient_time() - 1e-12 * t_end {
             self.window = Some((t, now));
         }
         self.last = now;
-        self.last_t = t;
+        self.last_t = t_now;
         self.next += 1;
         Ok(())
     }
 
-    /// The report, trace, histogram and final state; `wall_s` is this
-    /// segment's wall-clock time.
-    pub fn finish(self, wall_s: f64) -> RunOutput {
-        let RunState {
-            params,
-            lattice,
-            sim,
-            equilibration_collisions,
-            on,
-            e_initial,
-            trace,
-            window,
-            steady,
-            histogram,
-            moments,
-            wall_before,
-            ..
-        } = self;
-        let wall_s = wall_s + wall_before;
-        let mf = params.mean_field();
-        let n = params.n as f64;
-        let unit = sim.energy_unit();
-        let t_end = params.t_end;
-        let end = sim.tallies();
-        let blocking = block_average(&steady);
-        let (w_start, w_tallies) = window.unwrap_or((t_end, end));
-        let w_time = t_end - w_start;
-        let has_window = w_time > 0.0 && !steady.is_empty();
-        let energy_time = end.energy_time - w_tallies.energy_time;
-        let t_mean = has_window.then(|| energy_time / (w_time * unit));
-        let stationary = params.is_stationary();
-        let t_eq = blocking.filter(|_| stationary).map(|b| b.mean);
-        let t_mf = mf.steady_temperature();
-        let window_collisions = (end.counts.collisions - w_tallies.counts.collisions) as f64;
-
-        let e_final = sim.kinetic_energy();
-        let dissipated = end.dissipated - on.dissipated;
-        let injected = end.injected - on.injected;
-        let scale = e_initial.max(e_final).max(dissipated).max(injected);
-        let residual = ((e_final - e_initial) - (injected - dissipated)).abs() / scale;
-        let p = sim.momentum();
-        let thermal = n * params.m * (2.0 * sim.temperature()).sqrt() * params.v_r;
-
-        let report = Report {
-            derived: Derived {
-                side: params.side(),
-                side_diameters: params.side() / (2.0 * params.a),
-                number_density: params.number_density(),
-                cells_per_side: sim.cells_per_side(),
-                lattice: match lattice {
-                    Lattice::Square => "square",
-                    Lattice::Triangular => "triangular",
-                },
-                g: theory::contact_value(params.nu),
-                g_r: mf.g_r,
-                dissipation_a: mf.a,
-                t_dr: params.h_dr / params.f_dr,
-                kick_std: params.kick_std(),
-                relaxation_rate: mf.relaxation_rate(),
-                z_enskog: theory::compressibility_factor(params.nu),
-            },
-            t_end,
-            collisions: end.counts.collisions - on.counts.collisions,
-            equilibration_collisions,
-            wall_s,
-            collisions_per_s: end.counts.collisions as f64 / wall_s,
-            t_eq,
-            t_eq_err: blocking.filter(|_| stationary).map(|b| b.std_error),
-            t_mean,
-            t_mf,
-            t_ratio: t_eq.zip(t_mf).map(|(a, b)| a / b),
-            omega_measured: has_window.then(|| 2.0 * window_collisions / (n * w_time)),
-            omega_enskog: t_mean.map(|t| mf.collision_frequency(t)),
-            z: (has_window && energy_time > 0.0)
-                .then(|| 1.0 + (end.virial - w_tallies.virial) / (2.0 * energy_time)),
-            tc_activations: end.counts.tc_activations - on.counts.tc_activations,
-            max_overlap: end.max_overlap / (2.0 * params.a),
-            window: Window {
-                start: w_start,
-                end: t_end,
-                samples: steady.len(),
-                blocking,
-            },
-            events: EventCounts {
-                collisions: end.counts.collisions - on.counts.collisions,
-                cell_crossings: end.counts.cell_crossings - on.counts.cell_crossings,
-                kicks: end.counts.kicks - on.counts.kicks,
-                stale: end.counts.stale - on.counts.stale,
-                tc_activations: end.counts.tc_activations - on.counts.tc_activations,
-            },
-            energy: EnergyBalance {
-                initial: e_initial,
-                final_: e_final,
-                dissipated,
-                injected,
-                relative_residual: residual,
-            },
-            momentum_relative: if thermal > 0.0 {
-                p[0].hypot(p[1]) / thermal
-            } else {
-                0.0
-            },
-            vx: moments.summary(),
-            params: params.clone(),
-        };
-        let final_state = FinalState {
-            side: params.side(),
-            radius: params.a,
-            time: sim.time(),
-            positions: sim.positions(),
-            velocities: sim.velocities(),
-        };
-        RunOutput {
-            report,
-            trace,
-            histogram,
-            final_state,
+    /// Runs to the end: every sample, and each observer at the times of
+    /// its [`Schedule`] (frames that fall between samples at their own
+    /// times; checkpoints after the sample that reaches theirs). Instants
+    /// are `k·dt` with an integer `k` (never sums of `dt`, which drift), so
+    /// a resumed run hits the same instants as an uninterrupted one.
+    pub fn drive(
+        &mut self,
+        observers: &mut [&mut dyn Observer<D>],
+        progress: &mut dyn FnMut(Progress),
+    ) -> Result<(), RunError> {
+        let started = Instant::now();
+        let tol = TIME_TOLERANCE;
+        let t_end = self.params.t_end;
+        let index_after = |dt: f64, t: f64| (t / dt + tol).floor() as u64 + 1;
+        // A fresh run (no sample yet) also sees the instant t = 0.
+        let fresh = self.next == 0;
+        let mut due: Vec<u64> = observers
+            .iter()
+            .map(|o| match o.schedule() {
+                Schedule::Instants(_) if fresh => 0,
+                s => index_after(s.interval(), self.time()),
+            })
+            .collect();
+        let result = (|| -> Result<(), RunError> {
+            loop {
+                // Instants before the next sample (or the end), in order.
+                loop {
+                    let next_sample = self.next_sample_time().unwrap_or(t_end);
+                    let earliest = observers
+                        .iter()
+                        .enumerate()
+                        .filter_map(|(k, o)| match o.schedule() {
+                            Schedule::Instants(dt) => {
+                                let t = due[k] as f64 * dt;
+                                let in_reach = t <= next_sample + tol * dt && t <= t_end + tol * dt;
+                                in_reach.then_some((t, k))
+                            }
+                            Schedule::AfterSamples(_) => None,
+                        })
+                        .min_by(|a, b| a.0.total_cmp(&b.0));
+                    let Some((t, k)) = earliest else { break };
+                    self.sim.advance_to(t.min(t_end))?;
+                    observers[k].observe(self, started.elapsed().as_secs_f64())?;
+                    due[k] += 1;
+                }
+                if self.is_done() {
+                    return Ok(());
+                }
+                self.step()?;
+                progress(Progress::Running(self.time()));
+                for k in 0..observers.len() {
+                    if let Schedule::AfterSamples(dt) = observers[k].schedule()
+                        && self.time() >= due[k] as f64 * dt - tol * dt
+                    {
+                        for o in observers.iter_mut() {
+                            o.flush()?;
+                        }
+                        observers[k].observe(self, started.elapsed().as_secs_f64())?;
+                        due[k] = index_after(dt, self.time());
+                    }
+                }
+            }
+        })();
+        self.wall_s += started.elapsed().as_secs_f64();
+        for o in observers.iter_mut() {
+            o.flush()?;
         }
+        result
     }
 }
 
-/// Runs `params` through the protocol and measures.
+/// Runs `params` through the protocol with the event-driven engine and
+/// measures.
 pub fn run(params: &Params, progress: &mut dyn FnMut(Progress)) -> Result<RunOutput, RunError> {
-    let started = Instant::now();
     let mut state = RunState::start(params, progress)?;
-    while !state.is_done() {
-        state.step()?;
-        progress(Progress::Running(state.time()));
-    }
-    Ok(state.finish(started.elapsed().as_secs_f64()))
+    state.drive(&mut [], progress)?;
+    Ok(state.finish())
 }

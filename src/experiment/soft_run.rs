@@ -9,14 +9,13 @@ use std::time::Instant;
 use serde::Serialize;
 use thiserror::Error;
 
-use crate::analysis::blocking::{BlockEstimate, block_average};
-use crate::analysis::histogram::{MomentSummary, Moments};
-use crate::physics::driving::Driving;
+use crate::analysis::blocking::BlockEstimate;
+use crate::analysis::histogram::MomentSummary;
 use crate::physics::initial::InitError;
 use crate::physics::params::{ParamError, Params};
 use crate::physics::soft_disks::{SoftDisks, SoftError, SpringDashpot};
 
-use super::run::{RUNAWAY_FACTOR, RunError, initial_state, resolved};
+use super::run::{RunError, RunState, initial_state, resolved};
 
 /// How the soft disks are integrated.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -84,7 +83,8 @@ pub struct SoftReport {
     pub energy_residual: f64,
 }
 
-/// Runs `params` with soft disks integrated as `settings` say.
+/// Runs `params` with soft disks integrated as `settings` say, through
+/// the same protocol as the event-driven engine ([`RunState`]).
 pub fn run_soft(params: &Params, settings: SoftSettings) -> Result<SoftReport, SoftRunError> {
     params.validate()?;
     let started = Instant::now();
@@ -96,13 +96,9 @@ pub fn run_soft(params: &Params, settings: SoftSettings) -> Result<SoftReport, S
             t_contact: settings.t_contact,
             steps: settings.steps_per_contact,
         })?;
-    let start = initial_state(&params).map_err(|e| match e {
-        RunError::Params(p) => SoftRunError::Params(p),
-        RunError::Init(i) => SoftRunError::Init(i),
-        RunError::Engine(_) => unreachable!("building the start runs no engine"),
-    })?;
+    let start = initial_state(&params).map_err(SoftRunError::from_run)?;
     let dt = settings.t_contact / settings.steps_per_contact;
-    let mut sim = SoftDisks::new(
+    let sim = SoftDisks::new(
         start.geometry,
         law,
         dt,
@@ -110,51 +106,39 @@ pub fn run_soft(params: &Params, settings: SoftSettings) -> Result<SoftReport, S
         &start.velocities,
         start.rng,
     );
-    let t_ref = params
-        .start_temperature()
-        .max(params.mean_field().steady_temperature().unwrap_or(0.0));
-    sim.set_runaway_limit(RUNAWAY_FACTOR * t_ref);
-    sim.advance_to(params.equilibration_time())?;
-    sim.switch_on(Driving::from_params(&params));
-    let e0 = sim.kinetic_energy() + sim.potential_energy();
-    let unit = sim.energy_unit();
-    let interval = params.sample_interval();
-    let samples = ((params.t_end / interval) - 1e-9).ceil().max(1.0) as usize;
-    let transient = params.transient_time();
-    let mut steady = Vec::new();
-    let mut moments = Moments::default();
-    let mut window_start = None;
-    let mut last = sim.tallies();
-    for k in 1..=samples {
-        let t = (k as f64 * interval).min(params.t_end);
-        sim.advance_to(t)?;
-        let now = sim.tallies();
-        let span = (now.steps - last.steps) as f64 * sim.dt();
-        if window_start.is_some() {
-            steady.push((now.energy_time - last.energy_time) / (span * unit));
-            for v in sim.velocities() {
-                moments.add(v[0]);
-            }
-        } else if t >= transient - 1e-12 * params.t_end {
-            window_start = Some(t);
-        }
-        last = now;
-    }
-    let end = sim.tallies();
-    let e1 = sim.kinetic_energy() + sim.potential_energy();
-    let scale = e0.max(e1).max(end.injected).max(end.dissipated);
-    let energy_residual = ((e1 - e0) - (end.injected - end.dissipated)).abs() / scale;
+    let mut run = RunState::start_with(params, start.lattice, sim, started, &mut |_| {})
+        .map_err(SoftRunError::from_run)?;
+    run.drive(&mut [], &mut |_| {})
+        .map_err(SoftRunError::from_run)?;
+    let avg = run.window_averages();
+    let energy = run.energy_since_switch_on();
+    let after_on = run.sim.tallies() - run.on;
+    let params = run.params.clone();
     Ok(SoftReport {
-        dt: sim.dt(),
-        wall_s: started.elapsed().as_secs_f64(),
-        blocking: block_average(&steady),
-        samples: steady.len(),
-        window_start: window_start.unwrap_or(params.t_end),
-        vx: moments.summary(),
-        contacts: end.contacts,
-        max_overlap: end.max_overlap / (2.0 * params.a),
-        energy_residual,
+        dt: run.sim.dt(),
+        wall_s: run.wall_s,
+        blocking: avg.window.blocking,
+        samples: avg.window.samples,
+        window_start: avg.window.start,
+        vx: run.moments.summary(),
+        contacts: after_on.contacts,
+        max_overlap: after_on.max_overlap / (2.0 * params.a),
+        energy_residual: energy.relative_residual,
         settings,
         params,
     })
+}
+
+impl SoftRunError {
+    /// The soft-disk run's error for one of the protocol.
+    fn from_run(e: RunError) -> Self {
+        match e {
+            RunError::Params(p) => SoftRunError::Params(p),
+            RunError::Init(i) => SoftRunError::Init(i),
+            RunError::Soft(s) => SoftRunError::Integrator(s),
+            RunError::Engine(_) | RunError::Output(_) => {
+                unreachable!("soft disks run no engine and write no outputs")
+            }
+        }
+    }
 }

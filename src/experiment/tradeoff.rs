@@ -27,7 +27,7 @@
 
 use serde::Serialize;
 
-use crate::physics::params::Params;
+use crate::physics::params::{Params, Preset};
 
 use super::run::{RunError, run};
 use super::soft_run::{SoftRunError, SoftSettings, run_soft};
@@ -61,21 +61,15 @@ impl Scene {
         }
     }
 
-    /// The scene's parameters (the paper's Fig. 3 system at its δ).
+    /// The scene's parameters: the paper's Fig. 3 system at its δ, the
+    /// `homogeneous` and `fig3` presets (the run's times are set by the
+    /// budget).
     pub fn params(self) -> Params {
-        Params {
-            n: 1089,
-            nu: 0.34,
-            r: 0.9,
-            delta: match self {
-                Scene::Homogeneous => 0.0,
-                Scene::Multiplicative => 1.0,
-            },
-            h_dr: 1.0,
-            f_dr: 133.0,
-            t_c: 1e-5,
-            ..Params::default()
-        }
+        let preset = match self {
+            Scene::Homogeneous => "homogeneous",
+            Scene::Multiplicative => "fig3",
+        };
+        Preset::find(preset).expect("preset").params()
     }
 }
 

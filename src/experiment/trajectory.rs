@@ -16,8 +16,10 @@ use std::fs::{File, OpenOptions};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
+use super::dynamics::Dynamics;
 use super::files::FileError;
-use super::run::FinalState;
+use super::run::{Observer, RunError, RunState, Schedule};
+use crate::physics::GasState;
 
 /// An extended-XYZ file being written.
 pub struct TrajectoryWriter {
@@ -96,7 +98,7 @@ impl TrajectoryWriter {
     }
 
     /// Appends one frame of `state`.
-    pub fn write_frame(&mut self, state: &FinalState, info: FrameInfo) -> Result<(), FileError> {
+    pub fn write_frame(&mut self, state: &GasState, info: FrameInfo) -> Result<(), FileError> {
         let n = state.positions.len();
         let l = state.side;
         let mut s = String::with_capacity(64 * n + 256);
@@ -126,6 +128,43 @@ impl TrajectoryWriter {
             })?;
         self.frames += 1;
         Ok(())
+    }
+}
+
+/// The trajectory as an output of the run driver: a frame at each instant
+/// `k·every` after switch-on.
+pub struct TrajectoryObserver {
+    writer: TrajectoryWriter,
+    every: f64,
+}
+
+impl TrajectoryObserver {
+    /// Frames every `every` seconds into `writer`.
+    pub fn new(writer: TrajectoryWriter, every: f64) -> Self {
+        TrajectoryObserver { writer, every }
+    }
+}
+
+impl<D: Dynamics> Observer<D> for TrajectoryObserver {
+    fn schedule(&self) -> Schedule {
+        Schedule::Instants(self.every)
+    }
+
+    fn observe(&mut self, run: &mut RunState<D>, _wall_s: f64) -> Result<(), RunError> {
+        let info = FrameInfo {
+            time: run.time(),
+            temperature: run.sim.temperature(),
+            collisions: run.collisions(),
+        };
+        self.writer
+            .write_frame(&run.current(), info)
+            .map_err(|e| RunError::Output(e.to_string()))
+    }
+
+    fn flush(&mut self) -> Result<(), RunError> {
+        self.writer
+            .sync()
+            .map_err(|e| RunError::Output(e.to_string()))
     }
 }
 
@@ -176,7 +215,7 @@ fn global(comment: &str, key: &str) -> Option<f64> {
 
 /// Reads frame `k` (from 0; `None`: the last complete one) of an extended
 /// XYZ file written by [`TrajectoryWriter`] into a state.
-pub fn read_frame(path: &Path, k: Option<usize>) -> Result<FinalState, FileError> {
+pub fn read_frame(path: &Path, k: Option<usize>) -> Result<GasState, FileError> {
     let text = std::fs::read_to_string(path).map_err(|source| FileError::Io {
         path: path.to_path_buf(),
         source,
@@ -240,7 +279,7 @@ pub fn read_frame(path: &Path, k: Option<usize>) -> Result<FinalState, FileError
         velocities.push([num(f[5])?, num(f[6])?]);
         radius.get_or_insert(num(f[8])?);
     }
-    Ok(FinalState {
+    Ok(GasState {
         side: cell[0],
         radius: radius.unwrap_or(1e-3),
         time,
@@ -253,8 +292,8 @@ pub fn read_frame(path: &Path, k: Option<usize>) -> Result<FinalState, FileError
 mod tests {
     use super::*;
 
-    fn state(t: f64) -> FinalState {
-        FinalState {
+    fn state(t: f64) -> GasState {
+        GasState {
             side: 0.1,
             radius: 1e-3,
             time: t,

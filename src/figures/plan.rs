@@ -6,16 +6,6 @@
 
 use crate::physics::{Params, Preset};
 
-/// The figures, in the order they are made.
-pub const FIGURES: [&str; 6] = [
-    "fig2",
-    "fig3",
-    "fig3-inset",
-    "alpha-r02",
-    "relaxation",
-    "nu-scaling",
-];
-
 /// Ensemble sizes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Budget {
@@ -62,7 +52,8 @@ impl Budget {
 /// One parameter set of a figure.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Point {
-    /// Where the point goes (the varied values, readable).
+    /// What the point is, readable (for tables and charts; the figures
+    /// read the values from `params`).
     pub label: String,
     /// The run's parameters (seed set per replica).
     pub params: Params,
@@ -100,116 +91,38 @@ pub struct FigurePlan {
 
 /// Simulated time for a steady-state measurement: 5 mean-field relaxation
 /// times of transient and 20 of averaging, within bounds.
-fn steady_run(mut p: Params) -> Params {
+pub fn steady_run(mut p: Params) -> Params {
     let lambda = p.mean_field().relaxation_rate().unwrap_or(1.0);
     p.t_end = (25.0 / lambda).clamp(2.0, 200.0);
     p.transient = Some(5.0 / lambda);
     p
 }
 
-fn base(n: usize) -> Params {
-    let mut p = Preset::find("fig3").expect("preset").params();
-    p.n = n;
-    if n == 11025 {
-        p.f_dr = 67.0;
+/// The paper's δ = 1 gas of `n` disks: the `fig3` preset (N = 1089,
+/// f_dr = 133 s⁻¹), or at N = 11025 the `fig1a` preset (f_dr = 67 s⁻¹);
+/// each figure sets r (and what else it varies) on top.
+pub fn base(n: usize) -> Params {
+    let preset = if n == 11025 { "fig1a" } else { "fig3" };
+    Params {
+        n,
+        ..Preset::find(preset).expect("preset").params()
     }
-    p
 }
 
-fn runs_for(n: usize, b: Budget) -> usize {
-    if n >= 10_000 { b.large } else { b.small }
-}
-
-/// The plan of figure `name`.
-pub fn figure(name: &str, b: Budget) -> Option<FigurePlan> {
-    let point = |label: String, p: Params| Point {
-        runs: runs_for(p.n, b),
+/// A point of label `label` and parameters `params` with the runs `b`
+/// gives its N.
+pub fn point(label: String, params: Params, b: Budget) -> Point {
+    Point {
+        runs: if params.n >= 10_000 { b.large } else { b.small },
         label,
-        params: p,
-    };
-    let points = match name {
-        "fig2" => {
-            let mut v = Vec::new();
-            for delta in [-0.5, -0.25, 0.0, 0.5, 1.0] {
-                for r in [0.3, 0.5, 0.7, 0.8, 0.9, 0.95, 0.99] {
-                    let p = steady_run(Params {
-                        delta,
-                        r,
-                        ..base(1089)
-                    });
-                    v.push(point(format!("delta={delta},r={r}"), p));
-                }
-            }
-            v
-        }
-        "fig3" => {
-            let mut v = Vec::new();
-            for r in [0.3, 0.5, 0.7, 0.8, 0.9, 0.95, 0.99] {
-                v.push(point(
-                    format!("N=1089,r={r}"),
-                    steady_run(Params { r, ..base(1089) }),
-                ));
-            }
-            for r in [0.8, 0.9, 0.95] {
-                let mut p = steady_run(Params { r, ..base(11025) });
-                p.t_end = p.t_end.min(60.0);
-                v.push(point(format!("N=11025,r={r}"), p));
-            }
-            v
-        }
-        "fig3-inset" => vec![point(
-            "N=1089,r=0.9".into(),
-            steady_run(Params {
-                r: 0.9,
-                ..base(1089)
-            }),
-        )],
-        "alpha-r02" => [-0.5, -0.25, 0.5]
-            .into_iter()
-            .map(|delta| {
-                point(
-                    format!("delta={delta}"),
-                    steady_run(Params {
-                        r: 0.2,
-                        delta,
-                        ..base(1089)
-                    }),
-                )
-            })
-            .collect(),
-        "relaxation" => [0.5, 0.7, 0.9, 0.97]
-            .into_iter()
-            .map(|r| {
-                let mut p = Params {
-                    r,
-                    t_end: 12.0,
-                    sample: Some(0.05),
-                    transient: Some(6.0),
-                    ..base(1089)
-                };
-                p.t0 = Some(4.0 * p.mean_field().steady_temperature().expect("steady"));
-                point(format!("r={r}"), p)
-            })
-            .collect(),
-        "nu-scaling" => {
-            let mut v = Vec::new();
-            for delta in [0.0, 1.0] {
-                for nu in [0.05, 0.1, 0.2, 0.34, 0.5, 0.6] {
-                    let p = steady_run(Params {
-                        delta,
-                        nu,
-                        r: 0.9,
-                        ..base(1089)
-                    });
-                    v.push(point(format!("delta={delta},nu={nu}"), p));
-                }
-            }
-            v
-        }
-        _ => return None,
-    };
-    let name = FIGURES.iter().find(|&&f| f == name).copied()?;
-    let mut points = points;
+        params,
+    }
+}
+
+/// The plan of figure `name`: its points, shrunk for a smoke budget.
+pub fn figure(name: &str, b: Budget) -> Option<FigurePlan> {
+    let figure = super::find(name)?;
+    let mut points = figure.points(b);
     if b.smoke {
         for p in &mut points {
             let q = &mut p.params;
@@ -218,7 +131,10 @@ pub fn figure(name: &str, b: Budget) -> Option<FigurePlan> {
             q.transient = q.transient.map(|t| t.min(0.5 * q.t_end));
         }
     }
-    Some(FigurePlan { name, points })
+    Some(FigurePlan {
+        name: figure.name(),
+        points,
+    })
 }
 
 /// One independent run: a point's parameters with the replica's seed.
@@ -273,7 +189,7 @@ mod tests {
 
     #[test]
     fn every_figure_has_a_plan_and_units_are_unique() {
-        let plans: Vec<FigurePlan> = FIGURES
+        let plans: Vec<FigurePlan> = crate::figures::names()
             .iter()
             .map(|f| figure(f, Budget::uniform(2)).unwrap())
             .collect();

@@ -205,14 +205,10 @@ pub fn draw(path: &Path, chart: &Chart<'_>, series: &[Series]) -> Result<(), Str
     write_png(path, w, h, buffer)
 }
 
-/// Encodes an RGB buffer of `w × h` pixels as PNG and writes it atomically.
+/// Writes an RGB buffer of `w × h` pixels as a PNG file.
 pub(crate) fn write_png(path: &Path, w: u32, h: u32, buffer: Vec<u8>) -> Result<(), String> {
     let img = image::RgbImage::from_raw(w, h, buffer).ok_or("bad buffer")?;
-    let mut png = Vec::new();
-    image::DynamicImage::ImageRgb8(img)
-        .write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
-        .map_err(|e| e.to_string())?;
-    files::write_atomically(path, |w| w.write_all(&png)).map_err(|e| e.to_string())
+    files::write_png(path, &img.into()).map_err(|e| e.to_string())
 }
 
 fn bounds(v: &[f64]) -> (f64, f64) {

@@ -95,12 +95,6 @@ impl CellGrid {
         cy * self.per_side + cx
     }
 
-    /// Coordinates of cell `c`.
-    #[inline]
-    pub fn coords(&self, c: usize) -> (usize, usize) {
-        (c % self.per_side, c / self.per_side)
-    }
-
     /// Lower and upper boundary along one axis of cell column/row `c`, m.
     /// The last cell ends exactly at the box side.
     #[inline]
@@ -123,6 +117,21 @@ impl CellGrid {
         } else {
             (n as usize, 0.0)
         }
+    }
+
+    /// The columns (or rows) `c - 1`, `c` and `c + 1` around `c`, with
+    /// their periodic shifts: [`CellGrid::neighbour`] at the offsets −1, 0
+    /// and 1, written out with one comparison each (the 3×3 scan of every
+    /// full prediction reads it; calling `neighbour` there measured 6-13%
+    /// slower per collision, A/B on two cores at N = 11025).
+    #[inline(always)]
+    pub fn around(&self, c: usize) -> [(usize, f64); 3] {
+        let (k, l) = (self.per_side, self.side);
+        [
+            if c == 0 { (k - 1, -l) } else { (c - 1, 0.0) },
+            (c, 0.0),
+            if c + 1 == k { (0, l) } else { (c + 1, 0.0) },
+        ]
     }
 
     /// The disks in cell `c`.
@@ -174,16 +183,6 @@ impl CellGrid {
         self.slots[base] = count as u32 - 1;
         moved
     }
-
-    /// Number of cells.
-    pub fn len(&self) -> usize {
-        self.per_side * self.per_side
-    }
-
-    /// Whether the grid has no cells (never: at least 3 × 3).
-    pub fn is_empty(&self) -> bool {
-        self.per_side == 0
-    }
 }
 
 #[cfg(test)]
@@ -227,6 +226,13 @@ mod tests {
         assert_eq!(g.neighbour(1, -2), (8, -10.0));
         assert_eq!(g.neighbour(6, 2), (8, 0.0));
         assert_eq!(g.locate(-0.5, 10.2), (8, 0));
+        // the 3-neighbourhood is `neighbour` at −1, 0, 1, at the edges too
+        for c in 0..9 {
+            let around = g.around(c);
+            for (k, d) in (-1..=1).enumerate() {
+                assert_eq!(around[k], g.neighbour(c, d), "column {c}, offset {d}");
+            }
+        }
         assert_eq!(g.bounds(8).1, 10.0);
     }
 }

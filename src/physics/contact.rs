@@ -33,6 +33,19 @@ pub fn select<T>(condition: bool, a: T, b: T) -> T {
     std::hint::select_unpredictable(condition, a, b)
 }
 
+/// The TC model against inelastic collapse (Luding and McNamara, Granular
+/// Matter 1, 113 (1998), the paper's refs. [luding98d] and [cafiero99]):
+/// a collision at time `now` (s) is elastic when either partner's previous
+/// collision, at `last_i` or `last_j` (s; −∞ for none), is less than `t_c`
+/// seconds ago. Clusters of rapid collisions, where an inelastic collapse
+/// would pile up infinitely many in finite time, are then elastic; every
+/// collision, elastic or not, stamps both partners' clocks. `t_c = 0`
+/// turns the model off.
+#[inline(always)]
+pub fn tc_model_is_elastic(now: f64, last_i: f64, last_j: f64, t_c: f64) -> bool {
+    now - last_i < t_c || now - last_j < t_c
+}
+
 /// The result of one collision.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Collision {
@@ -68,6 +81,30 @@ pub fn collide(dr: [f64; 2], dv: [f64; 2], e: f64) -> Collision {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn tc_model_acts_within_t_c_of_either_partners_last_collision() {
+        assert!(tc_model_is_elastic(
+            1.0,
+            1.0 - 5e-6,
+            f64::NEG_INFINITY,
+            1e-5
+        ));
+        assert!(tc_model_is_elastic(
+            1.0,
+            f64::NEG_INFINITY,
+            1.0 - 5e-6,
+            1e-5
+        ));
+        assert!(!tc_model_is_elastic(1.0, 1.0 - 2e-5, 1.0 - 3e-5, 1e-5));
+        assert!(!tc_model_is_elastic(1.0, 1.0, 1.0, 0.0));
+        assert!(!tc_model_is_elastic(
+            0.0,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+            1e-5
+        ));
+    }
 
     #[test]
     fn head_on_contact_time() {

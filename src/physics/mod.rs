@@ -4,13 +4,22 @@
 
 pub mod cells;
 pub mod contact;
+pub mod disk;
 pub mod driving;
 pub mod engine;
 pub mod initial;
+pub mod live;
+mod neighbours;
 pub mod params;
 pub mod queue;
+pub mod settings;
 pub mod soft_disks;
+pub mod state;
+pub mod tallies;
 pub mod theory;
 
-pub use engine::{Disk, EngineError, EventCounts, Geometry, Simulation, Tallies};
+pub use disk::{Disk, Geometry};
+pub use engine::{EngineError, Simulation};
 pub use params::{PRESETS, Params, Preset};
+pub use state::GasState;
+pub use tallies::{EventCounts, Tallies};

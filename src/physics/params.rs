@@ -10,6 +10,7 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
+use super::live::LIVE;
 use super::theory::MeanField;
 
 /// Densest packing of equal disks, `π / (2 sqrt 3) ≈ 0.9069` (triangular lattice).
@@ -188,18 +189,10 @@ impl Params {
                 )
             });
         }
-        if !(self.r.is_finite() && (0.0..=1.0).contains(&self.r)) {
-            return Err(error("--r", "restitution r", self.r, "[0, 1]"));
+        // r, delta and H_dr: the ranges the live parameters declare.
+        for live in &LIVE {
+            live.check(live.field.get(self))?;
         }
-        if !self.delta.is_finite() {
-            return Err(error(
-                "--delta",
-                "driving exponent delta",
-                self.delta,
-                "(-∞, ∞), finite",
-            ));
-        }
-        non_negative("--h-dr", "driving rate H_dr", self.h_dr)?;
         positive("--f-dr", "driving frequency f_dr", self.f_dr)?;
         positive("--a", "disk radius a", self.a)?;
         positive("--m", "disk mass m", self.m)?;

@@ -162,16 +162,6 @@ impl EventQueue {
         self.exhausted = self.in_buckets == 0 && self.words[self.far_head()] == end;
     }
 
-    /// Number of disks in the queue.
-    pub fn len(&self) -> usize {
-        self.n
-    }
-
-    /// Whether the queue holds no disks.
-    pub fn is_empty(&self) -> bool {
-        self.n == 0
-    }
-
     /// Word of bucket `b`'s head.
     #[inline(always)]
     fn head(&self, b: usize) -> usize {
@@ -253,9 +243,10 @@ impl EventQueue {
         self.words[Self::word(k, PARTNER_EVENTS)] = p.partner_events;
     }
 
-    /// The earliest `(time, disk)`, or `(∞, 0)` when no disk has an event.
-    #[inline]
-    pub fn peek(&mut self) -> (f64, usize) {
+    /// The earliest `(time, disk)`, or `(∞, 0)` when no disk has an event
+    /// (the tests' [`EventQueue::peek_with`] without prefetching).
+    #[cfg(test)]
+    fn peek(&mut self) -> (f64, usize) {
         self.peek_with(|_, _| {})
     }
 

@@ -32,8 +32,9 @@
 use rand_pcg::Pcg64Mcg;
 use thiserror::Error;
 
+use super::disk::Geometry;
 use super::driving::Driving;
-use super::engine::Geometry;
+use super::settings::Settings;
 
 /// A disk may move at most this fraction of a diameter in one step.
 pub const MAX_STEP_DIAMETERS: f64 = 0.25;
@@ -148,6 +149,24 @@ pub struct SoftTallies {
     pub kicks: u64,
 }
 
+impl std::ops::Sub for SoftTallies {
+    type Output = SoftTallies;
+
+    /// What happened between `earlier` and `self`: counts and sums
+    /// subtract; `max_overlap` stays the largest overlap up to `self`.
+    fn sub(self, earlier: SoftTallies) -> SoftTallies {
+        SoftTallies {
+            steps: self.steps - earlier.steps,
+            contacts: self.contacts - earlier.contacts,
+            dissipated: self.dissipated - earlier.dissipated,
+            injected: self.injected - earlier.injected,
+            energy_time: self.energy_time - earlier.energy_time,
+            max_overlap: self.max_overlap,
+            kicks: self.kicks - earlier.kicks,
+        }
+    }
+}
+
 /// N soft disks in a periodic square box, integrated with a fixed step.
 pub struct SoftDisks {
     geometry: Geometry,
@@ -228,11 +247,21 @@ impl SoftDisks {
         s
     }
 
-    /// Switches on the dashpot and the driving and restarts the clock at 0
-    /// (the paper's protocol). The step is shortened so that a whole number
-    /// of steps fits one driving period.
-    pub fn switch_on(&mut self, driving: Option<Driving>) {
+    /// Switches on the dashpot, the driving and the runaway limit of
+    /// `settings` and restarts the clock at 0 (the paper's protocol). The
+    /// step is shortened so that a whole number of steps fits one driving
+    /// period. The restitution is the contact law's, fixed with its
+    /// stiffness when the disks were made (`settings.restitution` must
+    /// agree); soft disks need no TC model (a contact lasts its duration,
+    /// so collisions cannot pile up at one instant) and ignore `t_c`.
+    pub fn switch_on(&mut self, settings: &Settings) {
+        debug_assert!(
+            (self.law.restitution(self.geometry.mass) - settings.restitution).abs() < 1e-9,
+            "the contact law's restitution differs from the settings'"
+        );
         self.restitution_on = true;
+        self.runaway_limit = settings.runaway_limit;
+        let driving = settings.driving;
         self.driving = driving;
         if let Some(d) = driving {
             self.steps_per_kick = (d.period / self.dt).ceil().max(1.0) as u64;
@@ -242,11 +271,6 @@ impl SoftDisks {
         self.steps_since_origin = 0;
         self.tallies = SoftTallies::default();
         self.compute_forces();
-    }
-
-    /// Sets the temperature above which the run stops as a blow-up.
-    pub fn set_runaway_limit(&mut self, limit: f64) {
-        self.runaway_limit = limit;
     }
 
     /// The time step in use, s.
@@ -262,6 +286,16 @@ impl SoftDisks {
     /// Velocities, m/s.
     pub fn velocities(&self) -> &[[f64; 2]] {
         &self.vel
+    }
+
+    /// Positions in `[0, L)²`, m.
+    pub fn positions(&self) -> &[[f64; 2]] {
+        &self.pos
+    }
+
+    /// Geometry and units.
+    pub fn geometry(&self) -> Geometry {
+        self.geometry
     }
 
     /// Running sums since switch-on.
@@ -515,7 +549,10 @@ mod tests {
             &[[0.5, 0.0], [-0.5, 0.0]],
             Pcg64Mcg::seed_from_u64(1),
         );
-        s.switch_on(None);
+        s.switch_on(&Settings {
+            restitution: r,
+            ..Settings::ELASTIC
+        });
         (s, t_contact)
     }
 

@@ -1,0 +1,302 @@
+//! What a finished run measured: the steady-state window and its averages,
+//! and the named observables computed from them, each with the equation it
+//! implements.
+
+use serde::Serialize;
+
+use super::dynamics::{Dynamics, EnergySums};
+use super::run::{RunState, TraceRow};
+use crate::analysis::blocking::{BlockEstimate, block_average};
+use crate::analysis::histogram::{Histogram, MomentSummary};
+use crate::physics::initial::Lattice;
+use crate::physics::params::Params;
+use crate::physics::{EventCounts, GasState, Simulation, theory};
+
+/// Quantities derived from the parameters.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Derived {
+    /// Box side L, m.
+    pub side: f64,
+    /// Box side in disk diameters.
+    pub side_diameters: f64,
+    /// Number density n, m⁻².
+    pub number_density: f64,
+    /// Cells per box side.
+    pub cells_per_side: usize,
+    /// Starting lattice.
+    pub lattice: &'static str,
+    /// Contact value g(ν).
+    pub g: f64,
+    /// `G_r` of Eq. (3), s⁻¹.
+    pub g_r: f64,
+    /// `A = (1 - r²)/4`.
+    pub dissipation_a: f64,
+    /// Driving temperature `T_dr = H_dr / f_dr`.
+    pub t_dr: f64,
+    /// Per-component standard deviation of the kick noise ξ.
+    pub kick_std: f64,
+    /// Mean-field linear relaxation rate, s⁻¹ (steady states only).
+    pub relaxation_rate: Option<f64>,
+    /// Enskog compressibility factor `1 + 2 ν g(ν)` of the elastic gas.
+    pub z_enskog: f64,
+}
+
+/// The steady-state averaging window.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Window {
+    /// Start, s after switch-on.
+    pub start: f64,
+    /// End, s.
+    pub end: f64,
+    /// Temperature samples (interval averages) in it.
+    pub samples: usize,
+    /// The block-averaging estimate of the mean temperature.
+    pub blocking: Option<BlockEstimate>,
+}
+
+/// Energy bookkeeping over the run after switch-on, J.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct EnergyBalance {
+    /// Kinetic (plus stored) energy at switch-on.
+    pub initial: f64,
+    /// Kinetic (plus stored) energy at the end.
+    pub final_: f64,
+    /// Lost in collisions.
+    pub dissipated: f64,
+    /// Put in by kicks.
+    pub injected: f64,
+    /// `|(final - initial) - (injected - dissipated)|` relative to the
+    /// largest of the four: round-off only.
+    pub relative_residual: f64,
+}
+
+/// Everything an event-driven run measured.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Report {
+    /// Every parameter used, defaults resolved.
+    pub params: Params,
+    /// Quantities derived from them.
+    pub derived: Derived,
+    /// Simulated time after switch-on, s.
+    pub t_end: f64,
+    /// Collisions after switch-on.
+    pub collisions: u64,
+    /// Collisions during equilibration.
+    pub equilibration_collisions: u64,
+    /// Wall-clock time of the whole run, s.
+    pub wall_s: f64,
+    /// All collisions (equilibration included) per wall-clock second.
+    pub collisions_per_s: f64,
+    /// Steady-state mean temperature (stationary runs only).
+    pub t_eq: Option<f64>,
+    /// Its standard error, by block averaging.
+    pub t_eq_err: Option<f64>,
+    /// Time-averaged temperature over the window, stationary or not.
+    pub t_mean: Option<f64>,
+    /// Mean-field temperature, Eq. (4), where a steady state exists.
+    pub t_mf: Option<f64>,
+    /// `t_eq / t_mf`.
+    pub t_ratio: Option<f64>,
+    /// Measured collision frequency per disk over the window, s⁻¹.
+    pub omega_measured: Option<f64>,
+    /// Enskog collision frequency at the window's mean temperature, s⁻¹.
+    pub omega_enskog: Option<f64>,
+    /// Compressibility factor `Z = P/(n kT)` from the collision virial over the window.
+    pub z: Option<f64>,
+    /// Collisions the TC model made elastic, after switch-on.
+    pub tc_activations: u64,
+    /// Largest overlap at a collision, as a fraction of the diameter.
+    pub max_overlap: f64,
+    /// The steady-state window.
+    pub window: Window,
+    /// Event counts after switch-on.
+    pub events: EventCounts,
+    /// Energy bookkeeping after switch-on.
+    pub energy: EnergyBalance,
+    /// Total momentum at the end over `N m sqrt(2T) v_r`.
+    pub momentum_relative: f64,
+    /// Moments of `v_x` over the window, m/s.
+    pub vx: Option<MomentSummary>,
+}
+
+/// A finished run: its report, trace, velocity histogram and final state.
+#[derive(Clone, Debug)]
+pub struct RunOutput {
+    /// The measurements.
+    pub report: Report,
+    /// Temperature trace.
+    pub trace: Vec<TraceRow>,
+    /// Histogram of `v_x` over the window (m/s), if the window has samples.
+    pub histogram: Option<Histogram>,
+    /// The disks at `t_end`.
+    pub final_state: GasState,
+}
+
+/// Collision frequency per disk, s⁻¹: `ω = 2 C / (N Δt)` for `C` collisions
+/// of `n` disks in `Δt` seconds (each collision counts for both partners),
+/// the quantity Enskog's `ω = G_r sqrt(T) / 2` predicts
+/// ([`MeanField::collision_frequency`](crate::physics::theory::MeanField::collision_frequency)).
+pub fn collision_frequency(collisions: u64, n: usize, seconds: f64) -> f64 {
+    2.0 * collisions as f64 / (n as f64 * seconds)
+}
+
+/// Compressibility factor `Z = P / (n kT)` from the collision virial: in 2D
+/// the pressure is `P A = N kT + W / (2 Δt)` with the virial
+/// `W = Σ |r_ij| Δp_ij` (J·s, summed over the collisions of `Δt`), and
+/// `N kT Δt = ∫E dt` (J·s), so `Z = 1 + W / (2 ∫E dt)` (Allen and
+/// Tildesley, *Computer Simulation of Liquids*, Sec. 2.4 and 3.7).
+/// Elastic hard disks give Henderson's `1 + 2 ν g(ν)`
+/// ([`theory::compressibility_factor`]).
+pub fn compressibility(virial: f64, energy_time: f64) -> f64 {
+    1.0 + virial / (2.0 * energy_time)
+}
+
+/// The energy balance `E_final - E_initial = injected - dissipated`, with
+/// its residual relative to the largest of the four terms (round-off for a
+/// correct integrator).
+pub fn energy_balance(initial: f64, final_: f64, sums: EnergySums) -> EnergyBalance {
+    let (dissipated, injected) = (sums.dissipated, sums.injected);
+    let scale = initial.max(final_).max(dissipated).max(injected);
+    EnergyBalance {
+        initial,
+        final_,
+        dissipated,
+        injected,
+        relative_residual: ((final_ - initial) - (injected - dissipated)).abs() / scale,
+    }
+}
+
+/// The steady-state window of a finished run, in numbers.
+pub struct WindowAverages<T> {
+    /// The window and its block-averaging estimate.
+    pub window: Window,
+    /// Its length, s.
+    pub seconds: f64,
+    /// Whether it holds samples and time.
+    pub has_window: bool,
+    /// What happened in it.
+    pub tallies: T,
+    /// Time-averaged temperature over it (paper's units).
+    pub t_mean: Option<f64>,
+    /// Block-averaging estimate of the steady-state temperature, for
+    /// stationary runs.
+    pub t_eq: Option<BlockEstimate>,
+}
+
+impl<D: Dynamics> RunState<D> {
+    /// The window's averages: the block-averaged interval temperatures
+    /// (Flyvbjerg-Petersen), the time-averaged temperature `∫E dt / (Δt N
+    /// m v_r²)` and the tallies of the window.
+    pub fn window_averages(&self) -> WindowAverages<D::Tallies> {
+        let t_end = self.params.t_end;
+        let end = self.sim.tallies();
+        let blocking = block_average(&self.steady);
+        let (start, at_start) = self.window.unwrap_or((t_end, end));
+        let seconds = t_end - start;
+        let has_window = seconds > 0.0 && !self.steady.is_empty();
+        let tallies = end - at_start;
+        let energy_time = D::energy_sums(&tallies).energy_time;
+        let unit = self.sim.energy_unit();
+        WindowAverages {
+            window: Window {
+                start,
+                end: t_end,
+                samples: self.steady.len(),
+                blocking,
+            },
+            seconds,
+            has_window,
+            tallies,
+            t_mean: has_window.then(|| energy_time / (seconds * unit)),
+            t_eq: blocking.filter(|_| self.params.is_stationary()),
+        }
+    }
+
+    /// The energy balance since switch-on.
+    pub fn energy_since_switch_on(&self) -> EnergyBalance {
+        let e_final = self.sim.kinetic_energy() + self.sim.stored_energy();
+        let sums = D::energy_sums(&(self.sim.tallies() - self.on));
+        energy_balance(self.e_initial, e_final, sums)
+    }
+}
+
+impl RunState<Simulation> {
+    /// The report, trace, histogram and final state.
+    pub fn finish(self) -> RunOutput {
+        let avg = self.window_averages();
+        let energy = self.energy_since_switch_on();
+        let RunState {
+            params,
+            lattice,
+            sim,
+            on,
+            trace,
+            histogram,
+            moments,
+            wall_s,
+            ..
+        } = self;
+        let mf = params.mean_field();
+        let n = params.n as f64;
+        let end = sim.tallies();
+        let after_on = end - on;
+        let t_eq = avg.t_eq.map(|b| b.mean);
+        let t_mf = mf.steady_temperature();
+        let p = sim.momentum();
+        let thermal = n * params.m * (2.0 * sim.temperature()).sqrt() * params.v_r;
+        let window_energy_time = avg.tallies.energy_time;
+        let report = Report {
+            derived: Derived {
+                side: params.side(),
+                side_diameters: params.side() / (2.0 * params.a),
+                number_density: params.number_density(),
+                cells_per_side: sim.cells_per_side(),
+                lattice: match lattice {
+                    Lattice::Square => "square",
+                    Lattice::Triangular => "triangular",
+                },
+                g: theory::contact_value(params.nu),
+                g_r: mf.g_r,
+                dissipation_a: mf.a,
+                t_dr: params.h_dr / params.f_dr,
+                kick_std: params.kick_std(),
+                relaxation_rate: mf.relaxation_rate(),
+                z_enskog: theory::compressibility_factor(params.nu),
+            },
+            t_end: params.t_end,
+            collisions: after_on.counts.collisions,
+            equilibration_collisions: on.counts.collisions,
+            wall_s,
+            collisions_per_s: end.counts.collisions as f64 / wall_s,
+            t_eq,
+            t_eq_err: avg.t_eq.map(|b| b.std_error),
+            t_mean: avg.t_mean,
+            t_mf,
+            t_ratio: t_eq.zip(t_mf).map(|(a, b)| a / b),
+            omega_measured: avg
+                .has_window
+                .then(|| collision_frequency(avg.tallies.counts.collisions, params.n, avg.seconds)),
+            omega_enskog: avg.t_mean.map(|t| mf.collision_frequency(t)),
+            z: (avg.has_window && window_energy_time > 0.0)
+                .then(|| compressibility(avg.tallies.virial, window_energy_time)),
+            tc_activations: after_on.counts.tc_activations,
+            max_overlap: end.max_overlap / (2.0 * params.a),
+            window: avg.window,
+            events: after_on.counts,
+            energy,
+            momentum_relative: if thermal > 0.0 {
+                p[0].hypot(p[1]) / thermal
+            } else {
+                0.0
+            },
+            vx: moments.summary(),
+            params: params.clone(),
+        };
+        RunOutput {
+            report,
+            trace,
+            histogram,
+            final_state: sim.state(),
+        }
+    }
+}

@@ -1,0 +1,179 @@
+//! The velocity distribution of an ensemble: the window histograms of its
+//! runs pooled in units of each run's rms `v_x`, the paper's stretched
+//! exponential `f_0 exp(-B |v_x|^α)` fitted to it, and the bootstrap over
+//! runs that gives α its error. Shared by the figures that fit α (Fig. 3,
+//! its inset, α at r = 0.2).
+
+use rand::{RngExt, SeedableRng};
+use rand_pcg::Pcg64Mcg;
+
+use super::ensemble::RunRecord;
+use crate::analysis::fit::{StretchedExponential, Weighting, fit_stretched_exponential};
+
+/// Bins of the pooled, normalised distribution over ±[`RANGE`].
+pub const BINS: usize = 160;
+/// Half-width of the pooled distribution, in units of the rms `v_x`.
+pub const RANGE: f64 = 8.0;
+/// Bins with fewer counts are left out of the fits.
+pub const MIN_COUNT: u64 = 10;
+/// Bootstrap resamples of the runs for the error of α.
+pub const BOOTSTRAP: usize = 200;
+
+/// A value with its uncertainty in the paper's style: `1.05(9)`.
+pub fn paper_style(value: f64, error: f64) -> String {
+    if !(error.is_finite() && error > 0.0) {
+        return format!("{value:.3}");
+    }
+    let mut decimals = (-error.log10()).ceil().max(0.0) as usize;
+    let mut digits = (error * 10f64.powi(decimals as i32)).round() as u64;
+    if digits >= 10 && decimals > 0 {
+        // 0.096 rounds to 0.10: one digit fewer
+        decimals -= 1;
+        digits = (error * 10f64.powi(decimals as i32)).round() as u64;
+    }
+    format!("{value:.decimals$}({digits})")
+}
+
+/// The normalised distribution of `v_x / rms` pooled over runs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pooled {
+    /// Bin centres.
+    pub centers: Vec<f64>,
+    /// Counts (rebinned, so fractional).
+    pub counts: Vec<f64>,
+}
+
+impl Pooled {
+    /// Densities normalised over all counts.
+    pub fn density(&self) -> Vec<f64> {
+        let total: f64 = self.counts.iter().sum();
+        let width = 2.0 * RANGE / BINS as f64;
+        self.counts
+            .iter()
+            .map(|c| c / (total * width).max(1e-300))
+            .collect()
+    }
+
+    /// Fit of the pooled distribution.
+    pub fn fit(&self, weighting: Weighting) -> Option<StretchedExponential> {
+        let counts: Vec<u64> = self.counts.iter().map(|c| c.round() as u64).collect();
+        fit_stretched_exponential(
+            &self.centers,
+            &self.density(),
+            &counts,
+            0.0,
+            MIN_COUNT,
+            weighting,
+        )
+    }
+}
+
+/// Pools the window histograms of `records`, each scaled by its own rms
+/// `v_x` (proportional re-binning of overlapping bins).
+pub fn pool(records: &[&RunRecord]) -> Pooled {
+    let width = 2.0 * RANGE / BINS as f64;
+    let centers: Vec<f64> = (0..BINS)
+        .map(|k| -RANGE + (k as f64 + 0.5) * width)
+        .collect();
+    let mut counts = vec![0.0; BINS];
+    for r in records {
+        let Some(var) = r.var_vx else { continue };
+        if r.hist.is_empty() || var <= 0.0 {
+            continue;
+        }
+        let sd = var.sqrt();
+        let w = (r.hist_hi - r.hist_lo) / r.hist.len() as f64;
+        for (k, &c) in r.hist.iter().enumerate() {
+            if c == 0 {
+                continue;
+            }
+            let a = (r.hist_lo + k as f64 * w) / sd;
+            let b = a + w / sd;
+            let first = (((a + RANGE) / width).floor().max(0.0)) as usize;
+            let last = ((((b + RANGE) / width).ceil()) as usize).min(BINS);
+            for (j, slot) in counts.iter_mut().enumerate().take(last).skip(first) {
+                let lo = -RANGE + j as f64 * width;
+                let overlap = (b.min(lo + width) - a.max(lo)).max(0.0);
+                *slot += c as f64 * overlap / (b - a);
+            }
+        }
+    }
+    Pooled { centers, counts }
+}
+
+/// α of both weightings with bootstrap errors over runs.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct AlphaFit {
+    /// Unweighted fit of ln f (tails count): value, bootstrap error.
+    pub unweighted: (f64, f64),
+    /// Count-weighted fit (core rules): value, bootstrap error.
+    pub weighted: (f64, f64),
+    /// The unweighted fit's parameters.
+    pub fit: StretchedExponential,
+    /// Bootstrap errors of the unweighted fit's `f_0` and `B`.
+    pub f0_b_err: (f64, f64),
+    /// Kurtosis of v_x, mean over runs.
+    pub kurtosis: f64,
+}
+
+/// Fits the pooled distribution of `records` and bootstraps over runs.
+pub fn alpha(records: &[&RunRecord], seed: u64) -> Option<AlphaFit> {
+    let pooled = pool(records);
+    let fit = pooled.fit(Weighting::Unweighted)?;
+    let weighted = pooled.fit(Weighting::Counts)?;
+    let mut rng = Pcg64Mcg::seed_from_u64(seed);
+    let (mut au, mut aw, mut f0s, mut bs) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    if records.len() > 1 {
+        for _ in 0..BOOTSTRAP {
+            let sample: Vec<&RunRecord> = (0..records.len())
+                .map(|_| records[rng.random_range(0..records.len())])
+                .collect();
+            let p = pool(&sample);
+            if let (Some(u), Some(w)) = (p.fit(Weighting::Unweighted), p.fit(Weighting::Counts)) {
+                au.push(u.alpha);
+                aw.push(w.alpha);
+                f0s.push(u.f0);
+                bs.push(u.b);
+            }
+        }
+    }
+    let sd = |v: &[f64]| {
+        if v.len() < 2 {
+            return f64::NAN;
+        }
+        let m = v.iter().sum::<f64>() / v.len() as f64;
+        (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64).sqrt()
+    };
+    let k: Vec<f64> = records.iter().filter_map(|r| r.kurtosis).collect();
+    Some(AlphaFit {
+        unweighted: (fit.alpha, sd(&au)),
+        weighted: (weighted.alpha, sd(&aw)),
+        fit,
+        f0_b_err: (sd(&f0s), sd(&bs)),
+        kurtosis: k.iter().sum::<f64>() / k.len().max(1) as f64,
+    })
+}
+
+/// Mean of `v` and its standard error (NaN for fewer than two values).
+pub fn mean_err(v: &[f64]) -> (f64, f64) {
+    let n = v.len() as f64;
+    let m = v.iter().sum::<f64>() / n;
+    if v.len() < 2 {
+        return (m, f64::NAN);
+    }
+    let var = v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0);
+    (m, (var / n).sqrt())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn paper_style_rounds_like_the_paper() {
+        assert_eq!(paper_style(1.0512, 0.09), "1.05(9)");
+        assert_eq!(paper_style(2.1, 0.09), "2.10(9)");
+        assert_eq!(paper_style(1.02, 0.06), "1.02(6)");
+        assert_eq!(paper_style(1.0512, 0.096), "1.1(1)");
+    }
+}

@@ -1,0 +1,155 @@
+//! Fig. 3 of the paper: the exponent α of the velocity distribution
+//! `f(v_x) ∝ exp(-B |v_x|^α)` against the restitution r at δ = 1, for
+//! N = 1089 and N = 11025, fitted two ways (unweighted least squares of
+//! ln f, where the tails count, and count-weighted, where the core rules).
+
+use std::fmt::Write as _;
+
+use serde_json::json;
+
+use super::distribution::{BINS, BOOTSTRAP, MIN_COUNT, RANGE, alpha, paper_style};
+use super::ensemble::RunRecord;
+use super::plan::{Budget, Point, base, point, steady_run};
+use super::plot::{COLORS, Series};
+use super::{Curves, Figure, Reduced};
+use crate::physics::Params;
+
+/// The paper's α at δ = 1 (text of Fig. 3): `(r, α, error)`, 1.05(9) at
+/// N = 1089, r = 0.9 and 1.02(6) at N = 11025, r = 0.95.
+pub const PAPER_ALPHA: [(f64, f64, f64); 2] = [(0.9, 1.05, 0.09), (0.95, 1.02, 0.06)];
+/// The restitutions at N = 1089.
+pub const RESTITUTIONS_SMALL: [f64; 7] = [0.3, 0.5, 0.7, 0.8, 0.9, 0.95, 0.99];
+/// The restitutions at N = 11025 (runs of at most 60 s).
+pub const RESTITUTIONS_LARGE: [f64; 3] = [0.8, 0.9, 0.95];
+
+/// Fig. 3.
+pub struct Fig3;
+
+impl Figure for Fig3 {
+    fn name(&self) -> &'static str {
+        "fig3"
+    }
+
+    fn points(&self, b: Budget) -> Vec<Point> {
+        let mut v = Vec::new();
+        for r in RESTITUTIONS_SMALL {
+            let p = steady_run(Params { r, ..base(1089) });
+            v.push(point(format!("N=1089,r={r}"), p, b));
+        }
+        for r in RESTITUTIONS_LARGE {
+            let mut p = steady_run(Params { r, ..base(11025) });
+            p.t_end = p.t_end.min(60.0);
+            v.push(point(format!("N=11025,r={r}"), p, b));
+        }
+        v
+    }
+
+    fn reduce(&self, runs: &[(&Point, Vec<&RunRecord>)]) -> Result<Reduced, String> {
+        let mut out = alpha_curves(self.name(), runs, |p| p.r);
+        out.series.push(Series::data(
+            "paper (N = 1089 at 0.9, 11025 at 0.95)",
+            PAPER_ALPHA.iter().map(|p| (p.0, p.1)).collect(),
+            PAPER_ALPHA.iter().map(|p| p.2).collect(),
+            COLORS[6],
+        ));
+        out.series.push(Series::dashed(
+            "Gaussian α = 2",
+            vec![(0.3, 2.0), (1.0, 2.0)],
+            COLORS[6],
+        ));
+        out.chart = super::plot::Chart {
+            title: "α of f(v_x) against r (δ = 1)",
+            legend_left: true,
+            x_label: "restitution r",
+            y_label: "α",
+            log_y: false,
+        };
+        Ok(out)
+    }
+}
+
+/// α of every point of `runs` (a curve per N, plotted against `x` of the
+/// point's parameters), both weightings, bootstrap errors; the table, the
+/// JSON and the series of the curves (the chart's frame is the caller's).
+pub(super) fn alpha_curves(
+    name: &str,
+    runs: &[(&Point, Vec<&RunRecord>)],
+    x: impl Fn(&Params) -> f64,
+) -> Reduced {
+    let mut csv = String::from(
+        "label,n,r,delta,runs,alpha,alpha_err,alpha_weighted,alpha_weighted_err,f0,b,kurtosis,bins_fitted\n",
+    );
+    let mut pts_json = Vec::new();
+    let mut by_n = Curves::new();
+    let mut weighted_by_n = Curves::new();
+    for (k, (p, records)) in runs.iter().enumerate() {
+        let Some(a) = alpha(records, 1000 + k as u64) else {
+            continue;
+        };
+        let prm = &p.params;
+        let _ = writeln!(
+            csv,
+            "{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            p.label,
+            prm.n,
+            prm.r,
+            prm.delta,
+            records.len(),
+            a.unweighted.0,
+            a.unweighted.1,
+            a.weighted.0,
+            a.weighted.1,
+            a.fit.f0,
+            a.fit.b,
+            a.kurtosis,
+            a.fit.bins
+        );
+        pts_json.push(json!({
+            "label": p.label, "n": prm.n, "r": prm.r, "delta": prm.delta, "runs": records.len(),
+            "alpha_unweighted": paper_style(a.unweighted.0, a.unweighted.1),
+            "alpha_count_weighted": paper_style(a.weighted.0, a.weighted.1),
+            "fit": a.fit, "kurtosis": a.kurtosis,
+            "prediction_large_velocity": (3.0 - 2.0 * prm.delta) / 2.0,
+        }));
+        let xv = x(prm);
+        by_n.push(prm.n, (xv, a.unweighted.0, a.unweighted.1));
+        weighted_by_n.push(prm.n, (xv, a.weighted.0));
+    }
+    let mut series = Vec::new();
+    for (k, (n, pts)) in by_n.0.iter().enumerate() {
+        let weighted = &weighted_by_n.0[k].1;
+        series.push(Series {
+            name: format!("N = {n} (count-weighted fit)"),
+            points: weighted.clone(),
+            errors: None,
+            line: false,
+            dashed: false,
+            color: COLORS[k + 3],
+        });
+        series.push(Series::data(
+            format!("N = {n} (unweighted fit)"),
+            pts.iter().map(|p| (p.0, p.1)).collect(),
+            pts.iter()
+                .map(|p| if p.2.is_finite() { p.2 } else { 0.0 })
+                .collect(),
+            COLORS[k],
+        ));
+    }
+    Reduced {
+        csv,
+        json: json!({"figure": name, "points": pts_json,
+            "fit": {"model": "f0 exp(-B |v_x - <v_x>|^alpha), v_x in units of its rms per run",
+                    "range": format!("bins with at least {MIN_COUNT} counts within ±{RANGE}"),
+                    "binning": format!("{BINS} bins of width {}", 2.0 * RANGE / BINS as f64),
+                    "error": format!("bootstrap over runs, {BOOTSTRAP} resamples"),
+                    "plotted": "unweighted least squares of ln f"}}),
+        chart: super::plot::Chart {
+            title: "",
+            x_label: "",
+            y_label: "",
+            log_y: false,
+            legend_left: false,
+        },
+        series,
+    }
+}

@@ -1,0 +1,151 @@
+//! Relaxation of the temperature to the steady state from `T(0) = 4 T_mf`
+//! at δ = 1 (N = 1089), ensemble-averaged, beside the solution of Eq. (3);
+//! the fitted rate against the linear mean-field rate `λ = H_dr / 2`.
+
+use std::fmt::Write as _;
+
+use serde_json::json;
+
+use super::ensemble::RunRecord;
+use super::plan::{Budget, Point, base, point};
+use super::plot::{COLORS, Chart, Series};
+use super::{Figure, Reduced};
+use crate::physics::Params;
+
+/// The restitutions.
+pub const RESTITUTIONS: [f64; 4] = [0.5, 0.7, 0.9, 0.97];
+/// The starting temperature, in units of T_mf.
+pub const START: f64 = 4.0;
+/// The fit of the rate uses the trace before this time, s.
+const FIT_BEFORE: f64 = 5.0;
+/// The late plateau (for the steady value of the fit) starts here, s.
+const LATE: f64 = 6.0;
+
+/// The relaxation figure.
+pub struct Relaxation;
+
+impl Figure for Relaxation {
+    fn name(&self) -> &'static str {
+        "relaxation"
+    }
+
+    fn points(&self, b: Budget) -> Vec<Point> {
+        RESTITUTIONS
+            .into_iter()
+            .map(|r| {
+                let mut p = Params {
+                    r,
+                    t_end: 12.0,
+                    sample: Some(0.05),
+                    transient: Some(6.0),
+                    ..base(1089)
+                };
+                p.t0 = Some(START * p.mean_field().steady_temperature().expect("steady"));
+                point(format!("r={r}"), p, b)
+            })
+            .collect()
+    }
+
+    fn reduce(&self, runs: &[(&Point, Vec<&RunRecord>)]) -> Result<Reduced, String> {
+        let mut csv = String::from("r,t,T_over_Tmf_mean,T_over_Tmf_err,mean_field\n");
+        let mut rates = Vec::new();
+        let mut series = Vec::new();
+        for (k, (p, recs)) in runs.iter().enumerate() {
+            let mf = p.params.mean_field();
+            let t_mf = mf
+                .steady_temperature()
+                .ok_or("relaxation: no steady state")?;
+            let Some(first) = recs.first() else { continue };
+            let times: Vec<f64> = first.trace.iter().map(|q| q[0]).collect();
+            let mut mean = vec![0.0; times.len()];
+            let mut sq = vec![0.0; times.len()];
+            for r in recs {
+                for (j, q) in r.trace.iter().enumerate().take(times.len()) {
+                    mean[j] += q[1] / t_mf / recs.len() as f64;
+                    sq[j] += (q[1] / t_mf).powi(2) / recs.len() as f64;
+                }
+            }
+            let ode = mf.solve(p.params.t0.unwrap_or(t_mf), &times);
+            let mut pts = Vec::new();
+            for j in 0..times.len() {
+                let err = ((sq[j] - mean[j] * mean[j]).max(0.0) / recs.len().max(2) as f64).sqrt();
+                let _ = writeln!(
+                    csv,
+                    "{},{},{},{},{}",
+                    p.params.r,
+                    times[j],
+                    mean[j],
+                    err,
+                    ode[j] / t_mf
+                );
+                pts.push((times[j], mean[j]));
+            }
+            let (rate, late) = fitted_rate(&times, &mean);
+            rates.push(json!({"r": p.params.r, "runs": recs.len(), "fitted_rate": rate,
+                "mean_field_rate": mf.relaxation_rate(),
+                "t_eq_over_t_mf_late": late.iter().map(|v| v.powi(-2)).sum::<f64>() / late.len().max(1) as f64}));
+            let c = COLORS[k % COLORS.len()];
+            series.push(Series::line(
+                format!("r = {}, mean of {} runs", p.params.r, recs.len()),
+                pts,
+                c,
+            ));
+            series.push(Series::dashed(
+                format!("Eq. 3, r = {}", p.params.r),
+                times
+                    .iter()
+                    .zip(&ode)
+                    .map(|(&t, &o)| (t, o / t_mf))
+                    .collect(),
+                c,
+            ));
+        }
+        Ok(Reduced {
+            csv,
+            json: json!({"figure": self.name(), "rates": rates, "mean_field": "rate (3/2 - δ) G_r A sqrt(T_mf) = H_dr/2 at δ = 1, for every r"}),
+            chart: Chart {
+                title: "Relaxation of T(t) from 4 T_mf at δ = 1",
+                x_label: "t (s)",
+                y_label: "T / T_mf",
+                log_y: true,
+                legend_left: false,
+            },
+            series,
+        })
+    }
+}
+
+/// The relaxation rate of the mean trace `T/T_mf` at `times`: for δ = 1 the
+/// variable `y = (T/T_mf)^{-1/2}` relaxes as `y_eq - (y_eq - y_0) e^{-λt}`
+/// (the logistic solution of Eq. 3), fitted by least squares over
+/// `t < 5 s` with `y_eq` the mean over `t ≥ 6 s` (golden-section search for
+/// λ in [0.01, 10] s⁻¹). Returns λ and the late values of `y`.
+fn fitted_rate(times: &[f64], mean: &[f64]) -> (f64, Vec<f64>) {
+    let y: Vec<f64> = mean.iter().map(|m| m.powf(-0.5)).collect();
+    let late: Vec<f64> = times
+        .iter()
+        .zip(&y)
+        .filter(|(t, _)| **t >= LATE)
+        .map(|(_, y)| *y)
+        .collect();
+    let y_eq = late.iter().sum::<f64>() / late.len().max(1) as f64;
+    let cost = |lam: f64| -> f64 {
+        times
+            .iter()
+            .zip(&y)
+            .filter(|(t, _)| **t < FIT_BEFORE)
+            .map(|(t, yv)| (yv - (y_eq - (y_eq - y[0]) * (-lam * t).exp())).powi(2))
+            .sum()
+    };
+    let (mut lo, mut hi) = (0.01, 10.0);
+    for _ in 0..200 {
+        let m1 = lo + (hi - lo) / 3.0;
+        let m2 = hi - (hi - lo) / 3.0;
+        if cost(m1) < cost(m2) {
+            hi = m2
+        } else {
+            lo = m1
+        }
+    }
+    (0.5 * (lo + hi), late)
+}
