@@ -18,6 +18,8 @@
 
 use std::f64::consts::PI;
 
+use ode_solvers::{Dopri5, OutputType, System, Vector1};
+
 /// Contact value of the pair correlation function of hard disks,
 /// `g(ν) = (1 - 7ν/16) / (1 - ν)²` (Henderson; the paper's reference
 /// [jenkins85b]). Dimensionless.
@@ -118,39 +120,39 @@ impl MeanField {
     }
 
     /// Solution `T(t)` of Eq. (3) from `T(0) = t0`, at each of the
-    /// (non-decreasing, non-negative) `times`. Integrated in `y = ln T` with an
-    /// adaptive Dormand–Prince 5(4) scheme (relative tolerance 1e-10), which
-    /// keeps `T > 0` and handles δ < 0 (heating singular at `T → 0`).
-    /// Values past a blow-up (T above 1e300) are `f64::INFINITY`.
+    /// (non-decreasing, non-negative) `times`. Integrated in `y = ln T`,
+    /// which keeps `T > 0` and handles δ < 0 (heating singular at
+    /// `T → 0`), with the adaptive Dormand–Prince 5(4) scheme of
+    /// `ode_solvers` (relative and absolute tolerance 1e-10 on `ln T`), one
+    /// integration from each requested time to the next. Past a blow-up
+    /// (the step size underflows as T diverges, or T passes 1e300) the
+    /// values are `f64::INFINITY`.
     pub fn solve(&self, t0: f64, times: &[f64]) -> Vec<f64> {
-        let f = |y: f64| -> f64 {
-            // dy/dt = (dT/dt)/T
-            -self.g_r * self.a * (0.5 * y).exp() + self.h_dr * ((self.delta - 1.0) * y).exp()
-        };
         let mut out = Vec::with_capacity(times.len());
         let mut y = t0.ln();
         let mut t = 0.0;
-        let mut h = {
-            let scale = f(y).abs().max(1e-300);
-            (1e-3 / scale).min(1.0)
-        };
         for &target in times {
-            while t < target && y.is_finite() && y < 690.0 {
-                let step = h.min(target - t);
-                let (y_new, err) = dormand_prince_step(&f, y, step);
-                let tol = 1e-10 * (1.0 + y.abs());
-                if err <= tol || step < 1e-14 {
-                    t += step;
-                    y = y_new;
-                }
-                let factor = if err > 0.0 {
-                    0.9 * (tol / err).powf(0.2)
-                } else {
-                    5.0
+            if target > t && y.is_finite() && y < LN_T_MAX {
+                let mut stepper = Dopri5::new(
+                    LogTemperature(*self),
+                    t,
+                    target,
+                    target - t,
+                    Vector1::new(y),
+                    ODE_TOLERANCE,
+                    ODE_TOLERANCE,
+                );
+                // The value at the end of the last step, which ends at
+                // `target` (the dense output is not used: at a single
+                // interval it returns the step before the end).
+                stepper.set_output(OutputType::Sparse);
+                y = match stepper.integrate() {
+                    Ok(_) => stepper.y_out().last().map_or(f64::INFINITY, |v| v[0]),
+                    Err(_) => f64::INFINITY,
                 };
-                h = step * factor.clamp(0.2, 5.0);
+                t = target;
             }
-            out.push(if y.is_finite() && y < 690.0 {
+            out.push(if y.is_finite() && y < LN_T_MAX {
                 y.exp()
             } else {
                 f64::INFINITY
@@ -160,29 +162,19 @@ impl MeanField {
     }
 }
 
-/// One Dormand–Prince 5(4) step for the autonomous scalar ODE `y' = f(y)`;
-/// returns the 5th-order value and the error estimate.
-fn dormand_prince_step(f: &impl Fn(f64) -> f64, y: f64, h: f64) -> (f64, f64) {
-    let k1 = f(y);
-    let k2 = f(y + h * (k1 / 5.0));
-    let k3 = f(y + h * (3.0 / 40.0 * k1 + 9.0 / 40.0 * k2));
-    let k4 = f(y + h * (44.0 / 45.0 * k1 - 56.0 / 15.0 * k2 + 32.0 / 9.0 * k3));
-    let k5 = f(y + h
-        * (19372.0 / 6561.0 * k1 - 25360.0 / 2187.0 * k2 + 64448.0 / 6561.0 * k3
-            - 212.0 / 729.0 * k4));
-    let k6 = f(y + h
-        * (9017.0 / 3168.0 * k1 - 355.0 / 33.0 * k2 + 46732.0 / 5247.0 * k3 + 49.0 / 176.0 * k4
-            - 5103.0 / 18656.0 * k5));
-    let y5 = y + h
-        * (35.0 / 384.0 * k1 + 500.0 / 1113.0 * k3 + 125.0 / 192.0 * k4 - 2187.0 / 6784.0 * k5
-            + 11.0 / 84.0 * k6);
-    let k7 = f(y5);
-    let y4 = y + h
-        * (5179.0 / 57600.0 * k1 + 7571.0 / 16695.0 * k3 + 393.0 / 640.0 * k4
-            - 92097.0 / 339200.0 * k5
-            + 187.0 / 2100.0 * k6
-            + 1.0 / 40.0 * k7);
-    (y5, (y5 - y4).abs())
+/// Tolerance of the integration of Eq. (3), on `ln T`.
+const ODE_TOLERANCE: f64 = 1e-10;
+/// `ln T` above which Eq. (3) has blown up (T > 1e300).
+const LN_T_MAX: f64 = 690.0;
+
+/// Eq. (3) for `y = ln T`: `dy/dt = (dT/dt)/T = -G_r A e^{y/2} + H_dr e^{(δ-1) y}`.
+struct LogTemperature(MeanField);
+
+impl System<f64, Vector1<f64>> for LogTemperature {
+    fn system(&self, _t: f64, y: &Vector1<f64>, dy: &mut Vector1<f64>) {
+        let m = &self.0;
+        dy[0] = -m.g_r * m.a * (0.5 * y[0]).exp() + m.h_dr * ((m.delta - 1.0) * y[0]).exp();
+    }
 }
 
 #[cfg(test)]
