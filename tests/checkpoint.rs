@@ -23,8 +23,9 @@ fn scratch(name: &str) -> PathBuf {
 
 fn finish_without_clock(state: RunState) -> RunOutput {
     let mut out = state.finish();
-    out.report.wall_s = 0.0;
-    out.report.collisions_per_s = 0.0;
+    let r = &mut out.report;
+    (r.wall_s, r.engine_wall_s, r.analysis_wall_s) = (0.0, 0.0, 0.0);
+    (r.collisions_per_s, r.engine_collisions_per_s) = (0.0, 0.0);
     out
 }
 
@@ -78,8 +79,15 @@ fn s(p: &Path) -> &str {
 fn report(o: &Output) -> serde_json::Value {
     let mut v: serde_json::Value = serde_json::from_slice(&o.stdout)
         .unwrap_or_else(|e| panic!("{e}: {}", String::from_utf8_lossy(&o.stderr)));
-    v["wall_s"] = 0.into();
-    v["collisions_per_s"] = 0.into();
+    for key in [
+        "wall_s",
+        "engine_wall_s",
+        "analysis_wall_s",
+        "collisions_per_s",
+        "engine_collisions_per_s",
+    ] {
+        v[key] = 0.into();
+    }
     v
 }
 

@@ -40,6 +40,24 @@ impl Histogram {
         }
     }
 
+    /// Adds every sample of `xs`: the same bins as [`Histogram::add`] one
+    /// at a time, with the bin width computed once.
+    #[inline]
+    pub fn add_all(&mut self, xs: impl Iterator<Item = f64>) {
+        let (lo, hi, width) = (self.lo, self.hi, self.width());
+        let last = self.counts.len() - 1;
+        for x in xs {
+            if x < lo {
+                self.below += 1;
+            } else if x >= hi {
+                self.above += 1;
+            } else {
+                let k = ((x - lo) / width) as usize;
+                self.counts[k.min(last)] += 1;
+            }
+        }
+    }
+
     /// Bin width.
     pub fn width(&self) -> f64 {
         (self.hi - self.lo) / self.counts.len() as f64
@@ -98,6 +116,15 @@ pub struct MomentSummary {
 }
 
 impl Moments {
+    /// Adds every sample of `xs`, in order (the same sums as
+    /// [`Moments::add`] one at a time).
+    #[inline]
+    pub fn add_all(&mut self, xs: impl Iterator<Item = f64>) {
+        for x in xs {
+            self.add(x);
+        }
+    }
+
     /// Adds one sample.
     #[inline]
     pub fn add(&mut self, x: f64) {

@@ -12,6 +12,9 @@ use crate::experiment::run::Progress;
 pub struct Bar {
     bar: ProgressBar,
     started: Instant,
+    /// When the bar last changed (it changes at most ten times a second:
+    /// a run calls it at each of its samples).
+    drawn: Option<Instant>,
     shown: bool,
     t_end: f64,
 }
@@ -30,6 +33,7 @@ impl Bar {
         Bar {
             bar,
             started: Instant::now(),
+            drawn: None,
             shown: false,
             t_end,
         }
@@ -37,6 +41,13 @@ impl Bar {
 
     /// Shows where the run is.
     pub fn update(&mut self, p: Progress) {
+        if self
+            .drawn
+            .is_some_and(|t| t.elapsed() < Duration::from_millis(100))
+        {
+            return;
+        }
+        self.drawn = Some(Instant::now());
         if !self.shown
             && self.started.elapsed() > Duration::from_secs(2)
             && std::io::stderr().is_terminal()

@@ -19,7 +19,7 @@ pub struct RunArgs {
     /// Print one JSON object with every parameter and measurement on stdout
     #[arg(long)]
     json: bool,
-    /// Write the temperature trace (columns t,T,collisions,T_mf_ode,T_interval,crystal_fraction) to this CSV file
+    /// Write the temperature trace (columns t,T,collisions,T_mf_ode,T_interval,crystal_fraction,E_kin,E_dissipated,E_injected) to this CSV file; crystal_fraction is taken after every 10 collisions per disk (it costs about 0.3 collisions per disk) and at the first and last sample, NaN between
     #[arg(long, value_name = "FILE.csv")]
     trace: Option<PathBuf>,
     /// Write the final state (columns x,y,vx,vy in SI units, box side in a header comment) to this CSV file

@@ -53,8 +53,8 @@ pub trait Dynamics {
     fn momentum(&self) -> [f64; 2];
     /// Each disk's velocity, m/s, in disk order.
     fn velocities(&self) -> impl Iterator<Item = [f64; 2]> + '_;
-    /// Positions now, wrapped into the box, m.
-    fn positions(&self) -> Vec<[f64; 2]>;
+    /// Positions now, wrapped into the box, m, into `out` (cleared first).
+    fn positions_into(&self, out: &mut Vec<[f64; 2]>);
     /// The gas now.
     fn state(&self) -> GasState;
 
@@ -116,8 +116,8 @@ impl Dynamics for Simulation {
         self.disks().iter().map(|d| d.vel)
     }
 
-    fn positions(&self) -> Vec<[f64; 2]> {
-        Simulation::positions(self)
+    fn positions_into(&self, out: &mut Vec<[f64; 2]>) {
+        Simulation::positions_into(self, out);
     }
 
     fn state(&self) -> GasState {
@@ -180,8 +180,9 @@ impl Dynamics for SoftDisks {
         SoftDisks::velocities(self).iter().copied()
     }
 
-    fn positions(&self) -> Vec<[f64; 2]> {
-        SoftDisks::positions(self).to_vec()
+    fn positions_into(&self, out: &mut Vec<[f64; 2]>) {
+        out.clear();
+        out.extend_from_slice(SoftDisks::positions(self));
     }
 
     fn state(&self) -> GasState {

@@ -83,10 +83,20 @@ pub struct Report {
     pub collisions: u64,
     /// Collisions during equilibration.
     pub equilibration_collisions: u64,
-    /// Wall-clock time of the whole run, s.
+    /// Wall-clock time of the whole run, s (every segment of a resumed run).
     pub wall_s: f64,
-    /// All collisions (equilibration included) per wall-clock second.
+    /// The part of `wall_s` spent in the engine: building the gas,
+    /// equilibration, switch-on, and advancing from sample to sample, s.
+    pub engine_wall_s: f64,
+    /// The rest of `wall_s`: measurements at the samples (trace, structure,
+    /// histogram), the mean-field solution, output files and checkpoints, s.
+    pub analysis_wall_s: f64,
+    /// All collisions (equilibration included) per wall-clock second of
+    /// the whole run.
     pub collisions_per_s: f64,
+    /// All collisions per second of engine time: the engine's own rate,
+    /// as `bench` measures it.
+    pub engine_collisions_per_s: f64,
     /// Steady-state mean temperature (stationary runs only).
     pub t_eq: Option<f64>,
     /// Its standard error, by block averaging.
@@ -234,6 +244,7 @@ impl RunState<Simulation> {
             histogram,
             moments,
             wall_s,
+            engine_wall_s,
             ..
         } = self;
         let mf = params.mean_field();
@@ -267,7 +278,10 @@ impl RunState<Simulation> {
             collisions: after_on.counts.collisions,
             equilibration_collisions: on.counts.collisions,
             wall_s,
+            engine_wall_s,
+            analysis_wall_s: (wall_s - engine_wall_s).max(0.0),
             collisions_per_s: end.counts.collisions as f64 / wall_s,
+            engine_collisions_per_s: end.counts.collisions as f64 / engine_wall_s,
             t_eq,
             t_eq_err: avg.t_eq.map(|b| b.std_error),
             t_mean: avg.t_mean,

@@ -24,7 +24,7 @@ use thiserror::Error;
 
 use super::dynamics::Dynamics;
 use crate::analysis::histogram::{Histogram, Moments};
-use crate::analysis::structure::{crystalline_fraction, local_hexatic_order};
+use crate::analysis::structure::{HexaticOrder, crystalline_fraction};
 use crate::physics::initial::{InitError, Lattice, lattice_positions, maxwellian_velocities};
 use crate::physics::params::{ParamError, Params};
 use crate::physics::settings::Settings;
@@ -38,6 +38,15 @@ pub const HISTOGRAM_BINS: usize = 400;
 /// Half-width of the velocity histogram, in units of `sqrt(T) v_r` at the
 /// start of the steady-state window.
 pub const HISTOGRAM_HALF_WIDTH: f64 = 16.0;
+/// The structure measure (crystalline fraction) is taken at a sample when
+/// the gas has had at least this many collisions per disk since it was last
+/// taken, and at the first and the last sample. It costs about as much as
+/// 0.3 collisions per disk (local hexatic order of every disk), so this
+/// keeps it under 3% of the engine's time; at every sample it would cost
+/// more than the engine where samples are a fraction of a collision per
+/// disk apart (δ = 1 at N = 1089: 0.2). Clusters change over many
+/// collisions per disk.
+pub const STRUCTURE_COLLISIONS_PER_DISK: u64 = 10;
 /// Slices of the equilibration (each reports progress).
 const EQUILIBRATION_STEPS: u32 = 20;
 /// Relative tolerance on times that should coincide (a sample and the end
@@ -89,7 +98,8 @@ pub struct TraceRow {
     /// (at `t = 0`, the instantaneous value).
     pub t_interval: f64,
     /// Fraction of disks in crystalline order at `t`
-    /// ([`crystalline_fraction`]): the cluster measure.
+    /// ([`crystalline_fraction`]): the cluster measure; NaN at the samples
+    /// where it is not taken ([`STRUCTURE_COLLISIONS_PER_DISK`]).
     pub crystal_fraction: f64,
     /// Kinetic energy at `t`, J.
     pub kinetic_energy: f64,
@@ -180,13 +190,22 @@ pub fn resolved(params: &Params) -> Params {
     }
 }
 
-/// The crystalline fraction of `gas` now.
-fn crystal<D: Dynamics>(gas: &D, geometry: Geometry) -> f64 {
-    crystalline_fraction(&local_hexatic_order(
-        &gas.positions(),
-        geometry.side,
-        2.0 * geometry.radius,
-    ))
+/// Working space of the structure measure, kept between samples.
+#[derive(Clone, Debug, Default)]
+struct StructureScratch {
+    positions: Vec<[f64; 2]>,
+    hexatic: HexaticOrder,
+}
+
+impl StructureScratch {
+    /// The crystalline fraction of `gas` now.
+    fn crystal<D: Dynamics>(&mut self, gas: &D, geometry: Geometry) -> f64 {
+        gas.positions_into(&mut self.positions);
+        let q6 = self
+            .hexatic
+            .compute(&self.positions, geometry.side, 2.0 * geometry.radius);
+        crystalline_fraction(q6)
+    }
 }
 
 /// When an [`Observer`] wants to see the run.
@@ -261,6 +280,14 @@ pub struct RunState<D: Dynamics = Simulation> {
     /// Wall-clock seconds spent on the run so far (all segments before a
     /// resume, and this process's building and equilibration).
     pub(super) wall_s: f64,
+    /// The part of `wall_s` spent in the dynamics itself: building the
+    /// gas, equilibrating, switching on, advancing between samples.
+    pub(super) engine_wall_s: f64,
+    /// Tallies when the structure was last measured.
+    structure_at: D::Tallies,
+    /// Working space of the structure measure (not part of the state).
+    #[serde(skip)]
+    structure: StructureScratch,
 }
 
 impl RunState<Simulation> {
@@ -283,7 +310,8 @@ impl RunState<Simulation> {
 
 impl<D: Dynamics> RunState<D> {
     /// Equilibrates and switches on `sim`, the initial state of `params`
-    /// (resolved), started at `started` on the wall clock.
+    /// (resolved), whose building began at `started` on the wall clock (the
+    /// time until now counts as the engine's).
     pub fn start_with(
         params: Params,
         lattice: Lattice,
@@ -292,6 +320,7 @@ impl<D: Dynamics> RunState<D> {
         progress: &mut dyn FnMut(Progress),
     ) -> Result<Self, RunError> {
         equilibrate_and_switch_on(&mut sim, &params, progress)?;
+        let engine_wall_s = started.elapsed().as_secs_f64();
         let geometry = Geometry {
             side: params.side(),
             radius: params.a,
@@ -311,6 +340,7 @@ impl<D: Dynamics> RunState<D> {
         let mut ode_times = vec![0.0];
         ode_times.extend_from_slice(&times);
         let ode = mf.solve(t_start, &ode_times);
+        let mut structure = StructureScratch::default();
         let mut trace = Vec::with_capacity(samples + 1);
         trace.push(TraceRow {
             t: 0.0,
@@ -318,7 +348,7 @@ impl<D: Dynamics> RunState<D> {
             collisions: 0,
             t_mf_ode: ode[0],
             t_interval: t_start,
-            crystal_fraction: crystal(&sim, geometry),
+            crystal_fraction: structure.crystal(&sim, geometry),
             kinetic_energy: kinetic,
             dissipated: 0.0,
             injected: 0.0,
@@ -341,6 +371,9 @@ impl<D: Dynamics> RunState<D> {
             last: on,
             last_t: 0.0,
             wall_s: started.elapsed().as_secs_f64(),
+            engine_wall_s,
+            structure_at: on,
+            structure,
         })
     }
 
@@ -399,21 +432,34 @@ impl<D: Dynamics> RunState<D> {
         let k = self.next;
         let geometry = self.geometry();
         let sim = &mut self.sim;
+        let clock = Instant::now();
         sim.advance_to(t)?;
+        self.engine_wall_s += clock.elapsed().as_secs_f64();
         let unit = sim.energy_unit();
         let now = sim.tallies();
         let since_last = D::energy_sums(&(now - self.last));
         let since_on = D::energy_sums(&(now - self.on));
         let t_now = sim.time();
         let t_interval = since_last.energy_time / ((t_now - self.last_t) * unit);
+        let collided = D::collisions(&(now - self.structure_at));
+        let n = self.params.n as u64;
+        let crystal_fraction =
+            if k + 1 == self.times.len() || collided >= STRUCTURE_COLLISIONS_PER_DISK * n {
+                self.structure_at = now;
+                self.structure.crystal(sim, geometry)
+            } else {
+                f64::NAN
+            };
+        // Summed afresh once (the engine's running sum differs by round-off).
+        let kinetic = sim.kinetic_energy();
         self.trace.push(TraceRow {
             t,
-            temperature: sim.temperature(),
+            temperature: kinetic / unit,
             collisions: D::collisions(&(now - self.on)),
             t_mf_ode: self.ode[k + 1],
             t_interval,
-            crystal_fraction: crystal(sim, geometry),
-            kinetic_energy: sim.kinetic_energy(),
+            crystal_fraction,
+            kinetic_energy: kinetic,
             dissipated: since_on.dissipated,
             injected: since_on.injected,
         });
@@ -422,13 +468,11 @@ impl<D: Dynamics> RunState<D> {
             self.steady.push(t_interval);
             let v_r = self.params.v_r;
             let h = self.histogram.get_or_insert_with(|| {
-                let w = HISTOGRAM_HALF_WIDTH * sim.temperature().sqrt() * v_r;
+                let w = HISTOGRAM_HALF_WIDTH * (kinetic / unit).sqrt() * v_r;
                 Histogram::new(-w, w, HISTOGRAM_BINS)
             });
-            for v in sim.velocities() {
-                h.add(v[0]);
-                self.moments.add(v[0]);
-            }
+            h.add_all(sim.velocities().map(|v| v[0]));
+            self.moments.add_all(sim.velocities().map(|v| v[0]));
         } else if t >= self.params.transient_time() - 1e-12 * t_end {
             self.window = Some((t, now));
         }
@@ -479,7 +523,9 @@ impl<D: Dynamics> RunState<D> {
                         })
                         .min_by(|a, b| a.0.total_cmp(&b.0));
                     let Some((t, k)) = earliest else { break };
+                    let clock = Instant::now();
                     self.sim.advance_to(t.min(t_end))?;
+                    self.engine_wall_s += clock.elapsed().as_secs_f64();
                     observers[k].observe(self, started.elapsed().as_secs_f64())?;
                     due[k] += 1;
                 }

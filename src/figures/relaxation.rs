@@ -118,7 +118,7 @@ impl Figure for Relaxation {
 /// The relaxation rate of the mean trace `T/T_mf` at `times`: for δ = 1 the
 /// variable `y = (T/T_mf)^{-1/2}` relaxes as `y_eq - (y_eq - y_0) e^{-λt}`
 /// (the logistic solution of Eq. 3), fitted by least squares over
-/// `t < 5 s` with `y_eq` the mean over `t ≥ 6 s` (golden-section search for
+/// `t < 5 s` with `y_eq` the mean over `t ≥ 6 s` (ternary search for
 /// λ in [0.01, 10] s⁻¹). Returns λ and the late values of `y`.
 fn fitted_rate(times: &[f64], mean: &[f64]) -> (f64, Vec<f64>) {
     let y: Vec<f64> = mean.iter().map(|m| m.powf(-0.5)).collect();

@@ -387,17 +387,33 @@ impl Simulation {
 
     /// Positions at the present, wrapped into the box, m.
     pub fn positions(&self) -> Vec<[f64; 2]> {
+        let mut out = Vec::with_capacity(self.disks.len());
+        self.positions_into(&mut out);
+        out
+    }
+
+    /// [`Simulation::positions`] into `out` (cleared first), reusing its
+    /// memory.
+    pub fn positions_into(&self, out: &mut Vec<[f64; 2]>) {
         let l = self.geometry.side;
-        self.disks
-            .iter()
-            .map(|d| {
-                let dt = self.time - d.t;
-                [
-                    (d.pos[0] + d.vel[0] * dt).rem_euclid(l),
-                    (d.pos[1] + d.vel[1] * dt).rem_euclid(l),
-                ]
-            })
-            .collect()
+        // A disk reaches the box's edge only at its crossing, so all but
+        // round-off lies inside already (`rem_euclid`, a library call, is
+        // the same there).
+        let wrap = |x: f64| {
+            if (0.0..l).contains(&x) {
+                x
+            } else {
+                x.rem_euclid(l)
+            }
+        };
+        out.clear();
+        out.extend(self.disks.iter().map(|d| {
+            let dt = self.time - d.t;
+            [
+                wrap(d.pos[0] + d.vel[0] * dt),
+                wrap(d.pos[1] + d.vel[1] * dt),
+            ]
+        }));
     }
 
     /// Velocities, m/s.
