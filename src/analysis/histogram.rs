@@ -8,6 +8,8 @@ use serde::Serialize;
 pub struct Histogram {
     lo: f64,
     hi: f64,
+    /// `(hi - lo) / bins`, kept (a division saved per sample).
+    width: f64,
     counts: Vec<u64>,
     below: u64,
     above: u64,
@@ -20,6 +22,7 @@ impl Histogram {
         Histogram {
             lo,
             hi,
+            width: (hi - lo) / bins as f64,
             counts: vec![0; bins],
             below: 0,
             above: 0,
@@ -35,32 +38,14 @@ impl Histogram {
             self.above += 1;
         } else {
             let last = self.counts.len() - 1;
-            let k = ((x - self.lo) / self.width()) as usize;
+            let k = ((x - self.lo) / self.width) as usize;
             self.counts[k.min(last)] += 1;
-        }
-    }
-
-    /// Adds every sample of `xs`: the same bins as [`Histogram::add`] one
-    /// at a time, with the bin width computed once.
-    #[inline]
-    pub fn add_all(&mut self, xs: impl Iterator<Item = f64>) {
-        let (lo, hi, width) = (self.lo, self.hi, self.width());
-        let last = self.counts.len() - 1;
-        for x in xs {
-            if x < lo {
-                self.below += 1;
-            } else if x >= hi {
-                self.above += 1;
-            } else {
-                let k = ((x - lo) / width) as usize;
-                self.counts[k.min(last)] += 1;
-            }
         }
     }
 
     /// Bin width.
     pub fn width(&self) -> f64 {
-        (self.hi - self.lo) / self.counts.len() as f64
+        self.width
     }
 
     /// Counts per bin.
@@ -116,15 +101,6 @@ pub struct MomentSummary {
 }
 
 impl Moments {
-    /// Adds every sample of `xs`, in order (the same sums as
-    /// [`Moments::add`] one at a time).
-    #[inline]
-    pub fn add_all(&mut self, xs: impl Iterator<Item = f64>) {
-        for x in xs {
-            self.add(x);
-        }
-    }
-
     /// Adds one sample.
     #[inline]
     pub fn add(&mut self, x: f64) {

@@ -30,6 +30,12 @@ pub struct BenchArgs {
     /// Print the results as JSON
     #[arg(long)]
     json: bool,
+    /// Also run each scene as `granular-gas run` does (default flags, to
+    /// the end of the timed stretch: equilibration, warm-up and the timed
+    /// collisions) and print its whole rate and its engine-only rate beside
+    /// the bench's, and the share of its time spent outside the engine
+    #[arg(long)]
+    pipeline: bool,
     /// Time the renderer instead: scene build, render and read-back of
     /// 11025 and 10^6 disks at 1024 and 2048 pixels
     #[cfg(feature = "gui")]
@@ -148,6 +154,54 @@ struct SceneResult {
     stale_per_collision: f64,
     kicked_disks_per_collision: f64,
     events: EventCounts,
+    /// With `--pipeline`: the same scene as a whole `run`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pipeline: Option<PipelineResult>,
+}
+
+/// A scene run as `granular-gas run` runs it, to the end of the bench's
+/// timed stretch.
+#[derive(Debug, Serialize)]
+struct PipelineResult {
+    /// Simulated time after switch-on, s.
+    t_end: f64,
+    /// All collisions, equilibration included.
+    collisions: u64,
+    /// The run's wall time, s.
+    wall_s: f64,
+    /// Its engine time and the rest, s.
+    engine_wall_s: f64,
+    analysis_wall_s: f64,
+    /// Collisions per second of the whole run and of its engine time.
+    collisions_per_s: f64,
+    engine_collisions_per_s: f64,
+    /// The whole run's rate over the bench's (fastest run).
+    over_bench: f64,
+    /// Time outside the engine over time in it.
+    analysis_share: f64,
+}
+
+/// `scene` run as `granular-gas run --t-end T` runs it, with `T` the end of
+/// the bench's timed stretch `r`.
+fn pipeline(scene: &Scene, r: &SceneResult) -> Result<PipelineResult, Failure> {
+    let params = Params {
+        t_end: scene.warm_up + r.simulated_s,
+        ..scene.params.clone()
+    };
+    let out = crate::experiment::run::run(&params, &mut |_| {})
+        .map_err(|e| Failure::Stopped(format!("{}: {e}", scene.name)))?;
+    let q = out.report;
+    Ok(PipelineResult {
+        t_end: q.t_end,
+        collisions: q.collisions + q.equilibration_collisions,
+        wall_s: q.wall_s,
+        engine_wall_s: q.engine_wall_s,
+        analysis_wall_s: q.analysis_wall_s,
+        collisions_per_s: q.collisions_per_s,
+        engine_collisions_per_s: q.engine_collisions_per_s,
+        over_bench: q.collisions_per_s / r.collisions_per_s,
+        analysis_share: q.analysis_wall_s / q.engine_wall_s,
+    })
 }
 
 struct Scene {
@@ -227,6 +281,7 @@ fn measure(scene: &Scene, target: u64) -> Result<SceneResult, Failure> {
         repeats: 1,
         ns_per_collision_median: wall_s * 1e9 / c,
         events,
+        pipeline: None,
     })
 }
 
@@ -323,7 +378,10 @@ pub fn bench(a: &BenchArgs) -> Result<(), Failure> {
         let runs = (0..a.repeat)
             .map(|_| measure(s, target))
             .collect::<Result<Vec<_>, _>>()?;
-        let r = fastest(runs);
+        let mut r = fastest(runs);
+        if a.pipeline {
+            r.pipeline = Some(pipeline(s, &r)?);
+        }
         if !a.json {
             println!(
                 "{:<16}{:>8}{:>12}{:>10.2}{:>14.3e}{:>10.1}{:>10.1}{:>10.3}{:>8.3}{:>10.3}",
@@ -340,6 +398,36 @@ pub fn bench(a: &BenchArgs) -> Result<(), Failure> {
             );
         }
         results.push(r);
+    }
+    if a.pipeline && !a.json {
+        println!(
+            "\nthe same scenes as whole runs (granular-gas run to the end of the timed stretch):"
+        );
+        println!(
+            "{:<16}{:>8}{:>10}{:>14}{:>15}{:>14}{:>11}{:>12}",
+            "scene",
+            "t_end s",
+            "wall s",
+            "run coll/s",
+            "engine coll/s",
+            "bench coll/s",
+            "run/bench",
+            "outside/in"
+        );
+        for r in &results {
+            let p = r.pipeline.as_ref().expect("pipeline measured");
+            println!(
+                "{:<16}{:>8.3}{:>10.2}{:>14.3e}{:>15.3e}{:>14.3e}{:>11.2}{:>11.1}%",
+                r.scene,
+                p.t_end,
+                p.wall_s,
+                p.collisions_per_s,
+                p.engine_collisions_per_s,
+                r.collisions_per_s,
+                p.over_bench,
+                100.0 * p.analysis_share
+            );
+        }
     }
     if a.json {
         println!(

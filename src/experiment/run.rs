@@ -450,8 +450,32 @@ impl<D: Dynamics> RunState<D> {
             } else {
                 f64::NAN
             };
-        // Summed afresh once (the engine's running sum differs by round-off).
-        let kinetic = sim.kinetic_energy();
+        // One pass over the disks: the kinetic energy summed afresh (the
+        // engine's running sum differs by round-off), and inside the window
+        // the histogram and moments of v_x.
+        let in_window = self.window.is_some();
+        if in_window && self.histogram.is_none() {
+            // Its range from the temperature at the window's first sample.
+            let w = HISTOGRAM_HALF_WIDTH * sim.temperature().sqrt() * self.params.v_r;
+            self.histogram = Some(Histogram::new(-w, w, HISTOGRAM_BINS));
+        }
+        let mut v2 = 0.0;
+        match (&mut self.histogram, in_window) {
+            (Some(h), true) => {
+                for v in sim.velocities() {
+                    v2 += v[0] * v[0] + v[1] * v[1];
+                    h.add(v[0]);
+                    self.moments.add(v[0]);
+                }
+            }
+            _ => {
+                for v in sim.velocities() {
+                    v2 += v[0] * v[0] + v[1] * v[1];
+                }
+            }
+        }
+        // As `Dynamics::kinetic_energy` sums it, in the same order.
+        let kinetic = 0.5 * self.params.m * v2;
         self.trace.push(TraceRow {
             t,
             temperature: kinetic / unit,
@@ -464,15 +488,8 @@ impl<D: Dynamics> RunState<D> {
             injected: since_on.injected,
         });
         let t_end = self.params.t_end;
-        if self.window.is_some() {
+        if in_window {
             self.steady.push(t_interval);
-            let v_r = self.params.v_r;
-            let h = self.histogram.get_or_insert_with(|| {
-                let w = HISTOGRAM_HALF_WIDTH * (kinetic / unit).sqrt() * v_r;
-                Histogram::new(-w, w, HISTOGRAM_BINS)
-            });
-            h.add_all(sim.velocities().map(|v| v[0]));
-            self.moments.add_all(sim.velocities().map(|v| v[0]));
         } else if t >= self.params.transient_time() - 1e-12 * t_end {
             self.window = Some((t, now));
         }
