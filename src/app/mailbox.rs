@@ -35,6 +35,16 @@ impl<T> Mailbox<T> {
         }
     }
 
+    /// Whether the slot is empty: the last value was taken (false while the
+    /// reader holds the slot). Never blocks.
+    pub fn is_empty(&self) -> bool {
+        match self.slot.try_lock() {
+            Ok(slot) => slot.is_none(),
+            Err(TryLockError::WouldBlock) => false,
+            Err(TryLockError::Poisoned(p)) => p.into_inner().is_none(),
+        }
+    }
+
     /// Takes the newest value, if one came since the last take.
     pub fn take(&self) -> Option<T> {
         match self.slot.lock() {
@@ -52,7 +62,9 @@ mod tests {
     fn the_newest_value_wins_and_is_taken_once() {
         let m = Mailbox::new();
         assert_eq!(m.take(), None::<u32>);
+        assert!(m.is_empty());
         m.try_publish(1).unwrap();
+        assert!(!m.is_empty());
         m.try_publish(2).unwrap();
         m.try_publish(3).unwrap();
         assert_eq!(m.take(), Some(3));

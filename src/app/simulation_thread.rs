@@ -158,7 +158,13 @@ pub struct Worker {
     collisions_per_s: f64,
     real_time_factor: f64,
     refusal: Option<(u64, String)>,
+    /// The velocity distribution with its fit, and when it was made (a fit
+    /// is remade at most every [`DISTRIBUTION_EVERY`]).
+    distribution: Option<(Instant, VelocityDistribution)>,
 }
+
+/// The velocity distribution's fit is remade at most this often.
+pub const DISTRIBUTION_EVERY: Duration = Duration::from_millis(250);
 
 impl Worker {
     /// A worker for `params`; the gas is built on the first [`Worker::reset`].
@@ -181,6 +187,7 @@ impl Worker {
             collisions_per_s: 0.0,
             real_time_factor: 0.0,
             refusal: None,
+            distribution: None,
         }
     }
 
@@ -252,6 +259,7 @@ impl Worker {
     fn reset_distribution(&mut self) {
         self.histogram = Histogram::new(-DISTRIBUTION_RANGE, DISTRIBUTION_RANGE, DISTRIBUTION_BINS);
         self.samples = 0;
+        self.distribution = None;
     }
 
     /// Applies one command. Returns `false` for [`Command::Quit`].
@@ -373,7 +381,9 @@ impl Worker {
 
     fn record(&mut self) {
         let Some(sim) = &self.sim else { return };
-        let point = [sim.time(), sim.temperature()];
+        // The temperature from the engine's running kinetic energy, not a
+        // sum over all disks (this runs after every slice of simulation).
+        let point = [sim.time(), sim.running_temperature()];
         if self.history_skip == 0 {
             self.history.push(point);
             if self.history.len() >= HISTORY {
@@ -384,17 +394,18 @@ impl Worker {
             }
         }
         self.history_skip = (self.history_skip + 1) % self.history_stride;
-        // velocity distribution, relative to the rms component
-        let v = sim.velocities();
-        let n = v.len() as f64;
-        let mean = v.iter().map(|w| w[0]).sum::<f64>() / n;
-        let var = v.iter().map(|w| (w[0] - mean).powi(2)).sum::<f64>() / n;
+        // velocity distribution, relative to the rms component (two passes
+        // over the disks, nothing copied)
+        let vx = || sim.disks().iter().map(|d| d.vel[0]);
+        let n = sim.len() as f64;
+        let mean = vx().sum::<f64>() / n;
+        let var = vx().map(|v| (v - mean).powi(2)).sum::<f64>() / n;
         if var > 0.0 && var.is_finite() {
             let sd = var.sqrt();
-            for w in &v {
-                self.histogram.add((w[0] - mean) / sd);
+            for v in vx() {
+                self.histogram.add((v - mean) / sd);
             }
-            self.samples += v.len() as u64;
+            self.samples += sim.len() as u64;
         }
         // rates
         let now = Instant::now();
@@ -408,7 +419,20 @@ impl Worker {
         }
     }
 
-    fn distribution(&self) -> Option<VelocityDistribution> {
+    /// The velocity distribution and its fit, remade at most every
+    /// [`DISTRIBUTION_EVERY`].
+    fn distribution(&mut self) -> Option<VelocityDistribution> {
+        let fresh = self
+            .distribution
+            .as_ref()
+            .is_some_and(|(made, _)| made.elapsed() < DISTRIBUTION_EVERY);
+        if !fresh {
+            self.distribution = self.make_distribution().map(|d| (Instant::now(), d));
+        }
+        self.distribution.as_ref().map(|(_, d)| d.clone())
+    }
+
+    fn make_distribution(&self) -> Option<VelocityDistribution> {
         if self.samples == 0 {
             return None;
         }
@@ -464,39 +488,49 @@ impl Worker {
     }
 
     /// The snapshot of the present state.
-    pub fn snapshot(&self) -> Option<Snapshot> {
-        let Some(sim) = self.sim.as_ref() else {
+    pub fn snapshot(&mut self) -> Option<Snapshot> {
+        self.snapshot_into(None)
+    }
+
+    /// The snapshot of the present state, in the memory of `spent`, a
+    /// snapshot the window has done with (no allocation once the sizes are
+    /// reached). The gas carries positions, and velocities only in the
+    /// speed colour mode: the window draws disks, and the colours come as
+    /// values.
+    pub fn snapshot_into(&mut self, spent: Option<Snapshot>) -> Option<Snapshot> {
+        if self.sim.is_none() {
             // nothing built yet: only a failure has something to show
             return matches!(self.status, Status::Failed(_)).then(|| self.failure_snapshot());
-        };
-        let gas = sim.state();
-        let color_values = picture::color_values(&gas, self.color_mode);
+        }
+        let distribution = self.distribution();
+        let sim = self.sim.as_ref().expect("built");
+        let mut s = spent.unwrap_or_else(|| self.failure_snapshot());
+        let g = sim.geometry();
+        s.gas.side = g.side;
+        s.gas.radius = g.radius;
+        s.gas.time = sim.time();
+        sim.positions_into(&mut s.gas.positions);
+        s.gas.velocities.clear();
+        if self.color_mode == ColorMode::Speed {
+            s.gas.velocities.extend(sim.disks().iter().map(|d| d.vel));
+        }
+        s.color_values = picture::color_values(&s.gas, self.color_mode);
         let since_on = (sim.tallies() - self.on).counts;
-        Some(Snapshot {
-            params: self.params.clone(),
-            gas,
-            temperature: sim.temperature(),
-            color_values,
-            color_mode: self.color_mode,
-            collisions: since_on.collisions,
-            tc_activations: since_on.tc_activations,
-            collisions_per_s: if self.is_running() {
-                self.collisions_per_s
-            } else {
-                0.0
-            },
-            real_time_factor: if self.is_running() {
-                self.real_time_factor
-            } else {
-                0.0
-            },
-            history: self.history.clone(),
-            change: self.change,
-            distribution: self.distribution(),
-            status: self.status.clone(),
-            engine: EngineSettings::of(&sim.settings()),
-            refusal: self.refusal.clone(),
-        })
+        let running = self.is_running();
+        s.params.clone_from(&self.params);
+        s.temperature = sim.running_temperature();
+        s.color_mode = self.color_mode;
+        s.collisions = since_on.collisions;
+        s.tc_activations = since_on.tc_activations;
+        s.collisions_per_s = if running { self.collisions_per_s } else { 0.0 };
+        s.real_time_factor = if running { self.real_time_factor } else { 0.0 };
+        s.history.clone_from(&self.history);
+        s.change = self.change;
+        s.distribution = distribution;
+        s.status.clone_from(&self.status);
+        s.engine = EngineSettings::of(&sim.settings());
+        s.refusal.clone_from(&self.refusal);
+        Some(s)
     }
 }
 
@@ -506,6 +540,9 @@ pub struct SimulationHandle {
     pub commands: Sender<Command>,
     /// Snapshots from it (newest wins).
     pub snapshots: Arc<Mailbox<Snapshot>>,
+    /// Snapshots the window has done with, back to the simulation, which
+    /// builds the next one in their memory.
+    pub spent: Arc<Mailbox<Snapshot>>,
     thread: Option<JoinHandle<()>>,
 }
 
@@ -525,31 +562,42 @@ impl Drop for SimulationHandle {
     }
 }
 
-/// Time between published snapshots.
+/// Least time between published snapshots. A snapshot is published only
+/// once the window has taken the one before (at most one per drawn frame),
+/// or at once after a command.
 pub const PUBLISH_EVERY: Duration = Duration::from_millis(15);
 
 /// Starts the simulation thread for `params`.
 pub fn spawn(params: Params) -> SimulationHandle {
     let (tx, rx) = channel();
     let mailbox = Arc::new(Mailbox::new());
-    let out = Arc::clone(&mailbox);
+    let spent = Arc::new(Mailbox::new());
+    let (out, back) = (Arc::clone(&mailbox), Arc::clone(&spent));
     let thread = std::thread::Builder::new()
         .name("simulation".into())
-        .spawn(move || run(params, rx, out))
+        .spawn(move || run(params, rx, out, back))
         .expect("the simulation thread starts");
     SimulationHandle {
         commands: tx,
         snapshots: mailbox,
+        spent,
         thread: Some(thread),
     }
 }
 
 /// The thread's body: commands first, then a slice of simulation, then a
 /// snapshot; a panic in the engine becomes a failure shown in the window.
-fn run(params: Params, commands: Receiver<Command>, out: Arc<Mailbox<Snapshot>>) {
+fn run(
+    params: Params,
+    commands: Receiver<Command>,
+    out: Arc<Mailbox<Snapshot>>,
+    spent: Arc<Mailbox<Snapshot>>,
+) {
     let mut worker = Worker::new(params);
     let mut pending: Option<Snapshot> = None;
     let mut last_publish = Instant::now() - PUBLISH_EVERY;
+    // A command has changed what the window should see.
+    let mut changed = true;
     let mut last_run = Instant::now();
     let mut first = true;
     loop {
@@ -564,7 +612,7 @@ fn run(params: Params, commands: Receiver<Command>, out: Arc<Mailbox<Snapshot>>)
                         Err(p) => worker.fail(panic_message(p)),
                     }
                     pending = None;
-                    last_publish = Instant::now() - PUBLISH_EVERY;
+                    changed = true;
                 }
                 Err(TryRecvError::Empty) => break,
                 Err(TryRecvError::Disconnected) => return,
@@ -575,7 +623,7 @@ fn run(params: Params, commands: Receiver<Command>, out: Arc<Mailbox<Snapshot>>)
             if let Err(p) = catch_unwind(AssertUnwindSafe(|| worker.reset())) {
                 worker.fail(panic_message(p));
             }
-            last_publish = Instant::now() - PUBLISH_EVERY;
+            changed = true;
         }
         // 2. a slice of simulated time
         let elapsed = last_run.elapsed();
@@ -589,11 +637,13 @@ fn run(params: Params, commands: Receiver<Command>, out: Arc<Mailbox<Snapshot>>)
         } else {
             std::thread::sleep(Duration::from_millis(5));
         }
-        // 3. the newest state for the window
-        if last_publish.elapsed() >= PUBLISH_EVERY || pending.is_some() {
+        // 3. the newest state for the window, once it has taken the last
+        let due = last_publish.elapsed() >= PUBLISH_EVERY && out.is_empty();
+        if due || changed || pending.is_some() {
+            changed = false;
             let snap = match pending.take() {
                 Some(s) if !worker.is_running() => Some(s),
-                _ => match catch_unwind(AssertUnwindSafe(|| worker.snapshot())) {
+                _ => match catch_unwind(AssertUnwindSafe(|| worker.snapshot_into(spent.take()))) {
                     Ok(s) => s,
                     Err(p) => {
                         worker.fail(panic_message(p));

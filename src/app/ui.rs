@@ -318,7 +318,11 @@ impl Controls {
         let height = (0.5 * ui.available_height() - 40.0).max(120.0);
         ui.label(RichText::new("Temperature T(t)").strong())
             .on_hover_text("Measured T, the mean-field steady state T_mf (Eq. 4) and the mean-field solution of Eq. 3 from the last change");
-        let history: PlotPoints = s.history.iter().copied().collect();
+        // About one point per pixel column (the smallest and the largest
+        // of each): a line of thousands of points costs the software
+        // rasteriser more than the rest of the window.
+        let columns = ui.available_width().max(50.0) as usize;
+        let history: PlotPoints = decimate(&s.history, columns).into();
         let mf = s.params.mean_field();
         let t_end = s.gas.time.max(s.change[0] + 1e-9);
         let times: Vec<f64> = (0..=100)
@@ -363,9 +367,9 @@ impl Controls {
                 .filter(|&((_, &f), &c)| c > 0 && f > 0.0)
                 .map(|((&v, &f), _)| [v, f.log10()])
                 .collect();
-            let gauss: PlotPoints = (0..=160)
+            let gauss: PlotPoints = (0..=80)
                 .map(|k| {
-                    let v = -8.0 + 0.1 * k as f64;
+                    let v = -8.0 + 0.2 * k as f64;
                     let f = (-0.5 * v * v).exp() / (2.0 * std::f64::consts::PI).sqrt();
                     [v, f.log10()]
                 })
@@ -376,9 +380,9 @@ impl Controls {
                 .map(|f| format!("fit α = {:.2}", f.alpha))
                 .unwrap_or_else(|| "fit: too few data".into());
             let fit_points: Option<PlotPoints> = d.fit.map(|f| {
-                (0..=160)
+                (0..=80)
                     .map(|k| {
-                        let v = -8.0 + 0.1 * k as f64;
+                        let v = -8.0 + 0.2 * k as f64;
                         [v, f.at(v).log10()]
                     })
                     .filter(|p| p[1] > -7.0)
@@ -439,6 +443,50 @@ impl Controls {
     }
 }
 
+/// `points` (sorted by x) cut down to the first point, then the smallest
+/// and the largest y of each of `columns` equal stretches of x (in x
+/// order), then the last point: a line through them looks the same at one
+/// stretch per pixel column. Fewer points than twice `columns` are kept
+/// as they are.
+pub fn decimate(points: &[[f64; 2]], columns: usize) -> Vec<[f64; 2]> {
+    let (Some(first), Some(last)) = (points.first(), points.last()) else {
+        return Vec::new();
+    };
+    if points.len() <= 2 * columns.max(1) {
+        return points.to_vec();
+    }
+    let (x0, x1) = (first[0], last[0]);
+    let width = (x1 - x0) / columns as f64;
+    let mut out = Vec::with_capacity(2 * columns + 2);
+    out.push(*first);
+    let mut k = 0;
+    let n = points.len();
+    for c in 0..columns {
+        let end = if c + 1 == columns {
+            x1
+        } else {
+            x0 + (c + 1) as f64 * width
+        };
+        let start = k;
+        while k < n && (points[k][0] < end || c + 1 == columns) {
+            k += 1;
+        }
+        let bucket = &points[start..k];
+        let lowest = bucket.iter().min_by(|a, b| a[1].total_cmp(&b[1]));
+        let highest = bucket.iter().max_by(|a, b| a[1].total_cmp(&b[1]));
+        if let (Some(lo), Some(hi)) = (lowest, highest) {
+            // In x order, so the line does not double back.
+            let (a, b) = if lo[0] <= hi[0] { (lo, hi) } else { (hi, lo) };
+            out.push(*a);
+            if b != a {
+                out.push(*b);
+            }
+        }
+    }
+    out.push(*last);
+    out
+}
+
 /// A horizontal viridis bar with labels at both ends and a title.
 fn color_bar(ui: &mut egui::Ui, lo: &str, title: &str, hi: &str) {
     let width = ui.available_width().min(300.0);
@@ -465,4 +513,35 @@ fn color_bar(ui: &mut egui::Ui, lo: &str, title: &str, hi: &str) {
         ui.label(RichText::new(title).small().strong());
         ui.label(RichText::new(hi).small());
     });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::decimate;
+
+    #[test]
+    fn decimation_keeps_the_ends_and_the_extremes_of_each_column() {
+        let points: Vec<[f64; 2]> = (0..10_000)
+            .map(|k| {
+                let x = k as f64 * 0.01;
+                [x, (7.0 * x).sin() + if k == 5_003 { 10.0 } else { 0.0 }]
+            })
+            .collect();
+        let d = decimate(&points, 100);
+        assert!(d.len() <= 202, "{}", d.len());
+        assert_eq!(d.first(), points.first());
+        assert_eq!(d.last(), points.last());
+        assert!(d.windows(2).all(|w| w[0][0] <= w[1][0]), "x order");
+        // the spike survives, and so do the curve's extremes
+        assert!(d.iter().any(|p| p[1] > 9.0));
+        let max = d
+            .iter()
+            .filter(|p| p[1] < 5.0)
+            .map(|p| p[1])
+            .fold(f64::MIN, f64::max);
+        let min = d.iter().map(|p| p[1]).fold(f64::MAX, f64::min);
+        assert!(max > 0.999 && min < -0.999, "{max} {min}");
+        // short series stay as they are
+        assert_eq!(decimate(&points[..150], 100), points[..150].to_vec());
+    }
 }

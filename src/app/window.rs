@@ -252,6 +252,13 @@ impl App {
                  (apt-get install mesa-vulkan-drivers libegl1 libgl1-mesa-dri)"
             ))
         })?;
+        if adapter.get_info().device_type == wgpu::DeviceType::Cpu {
+            // On a software rasteriser (llvmpipe) the anti-aliasing fringe
+            // egui puts around every shape costs a quarter of the frame
+            // (docs/performance.md); edges are a pixel harder without it.
+            self.egui_ctx
+                .tessellation_options_mut(|o| o.feathering = false);
+        }
         let (adapter_name, device, queue) = crate::render::headless::open_device(&adapter)
             .map_err(|e| WindowError::Graphics(e.to_string()))?;
         let size = window.inner_size();
@@ -335,7 +342,10 @@ impl App {
     fn frame(&mut self, event_loop: &ActiveEventLoop) {
         if let Some(s) = self.sim.snapshots.take() {
             self.controls.receive(&s);
-            self.latest = Some(s);
+            if let Some(old) = self.latest.replace(s) {
+                // its memory goes back to the simulation for the next one
+                let _ = self.sim.spent.try_publish(old);
+            }
             self.scene_dirty = true;
         }
         if self.frames == 2 {

@@ -69,6 +69,22 @@ fn parse_live(items: &[String]) -> Result<Vec<(LiveField, f64)>, Failure> {
         .collect()
 }
 
+/// Leaves one core to the simulation thread where the window is drawn by
+/// Mesa's software rasteriser (llvmpipe), which otherwise starts a drawing
+/// thread per core: on two cores its two threads halve the simulation's
+/// speed for no faster frames (docs/performance.md). Sets `LP_NUM_THREADS`
+/// to the cores less one, unless it is set already; other drivers ignore
+/// it.
+fn share_cores_with_the_simulation() {
+    if std::env::var_os("LP_NUM_THREADS").is_none() {
+        let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+        // SAFETY: called before the window and the simulation thread
+        // exist, while this process has no other thread that could read
+        // the environment.
+        unsafe { std::env::set_var("LP_NUM_THREADS", (cores - 1).to_string()) };
+    }
+}
+
 /// The scene the window starts with when no preset is named: the paper's
 /// Fig. 3 gas (N = 1089, δ = 1, r = 0.9), which shows clustering within
 /// seconds.
@@ -104,6 +120,7 @@ pub fn gui(a: &GuiArgs) -> Result<(), Failure> {
         fullscreen: a.fullscreen,
         color_mode,
     };
+    share_cores_with_the_simulation();
     match run_window(options) {
         Ok(report) => {
             if a.frames.is_some() {

@@ -447,6 +447,12 @@ impl Simulation {
         self.kinetic_energy() / self.energy_unit()
     }
 
+    /// Temperature from the kinetic energy the engine keeps event by event:
+    /// O(1), and equal to [`Simulation::temperature`] up to round-off.
+    pub fn running_temperature(&self) -> f64 {
+        self.kinetic / self.energy_unit()
+    }
+
     /// `N m v_r²`, J: the energy of temperature 1.
     pub fn energy_unit(&self) -> f64 {
         self.disks.len() as f64 * self.geometry.mass * self.geometry.v_r * self.geometry.v_r
