@@ -87,9 +87,10 @@ pub(super) fn alpha_curves(
             continue;
         };
         let prm = &p.params;
+        // The label holds commas ("N=1089,r=0.9"): quoted.
         let _ = writeln!(
             csv,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "\"{}\",{},{},{},{},{},{},{},{},{},{},{},{}",
             p.label,
             prm.n,
             prm.r,
