@@ -123,7 +123,9 @@ pub fn write_trace(path: &Path, trace: &[TraceRow]) -> Result<(), FileError> {
                 r.collisions,
                 r.t_mf_ode,
                 r.t_interval,
-                r.crystal_fraction,
+                // Not taken at this sample: NaN, which CSV readers take as
+                // missing.
+                r.crystal_fraction.unwrap_or(f64::NAN),
                 r.kinetic_energy,
                 r.dissipated,
                 r.injected

@@ -98,9 +98,9 @@ pub struct TraceRow {
     /// (at `t = 0`, the instantaneous value).
     pub t_interval: f64,
     /// Fraction of disks in crystalline order at `t`
-    /// ([`crystalline_fraction`]): the cluster measure; NaN at the samples
+    /// ([`crystalline_fraction`]): the cluster measure; none at the samples
     /// where it is not taken ([`STRUCTURE_COLLISIONS_PER_DISK`]).
-    pub crystal_fraction: f64,
+    pub crystal_fraction: Option<f64>,
     /// Kinetic energy at `t`, J.
     pub kinetic_energy: f64,
     /// Energy lost in collisions since switch-on, J.
@@ -348,7 +348,7 @@ impl<D: Dynamics> RunState<D> {
             collisions: 0,
             t_mf_ode: ode[0],
             t_interval: t_start,
-            crystal_fraction: structure.crystal(&sim, geometry),
+            crystal_fraction: Some(structure.crystal(&sim, geometry)),
             kinetic_energy: kinetic,
             dissipated: 0.0,
             injected: 0.0,
@@ -446,9 +446,9 @@ impl<D: Dynamics> RunState<D> {
         let crystal_fraction =
             if k + 1 == self.times.len() || collided >= STRUCTURE_COLLISIONS_PER_DISK * n {
                 self.structure_at = now;
-                self.structure.crystal(sim, geometry)
+                Some(self.structure.crystal(sim, geometry))
             } else {
-                f64::NAN
+                None
             };
         // One pass over the disks: the kinetic energy summed afresh (the
         // engine's running sum differs by round-off), and inside the window
