@@ -134,12 +134,7 @@ pub fn initial_state(params: &Params) -> Result<InitialState, RunError> {
     let mut rng = Pcg64Mcg::seed_from_u64(params.seed);
     let velocities =
         maxwellian_velocities(params.n, params.start_temperature(), params.v_r, &mut rng);
-    let geometry = Geometry {
-        side,
-        radius: params.a,
-        mass: params.m,
-        v_r: params.v_r,
-    };
+    let geometry = params.geometry();
     Ok(InitialState {
         positions,
         velocities,
@@ -321,12 +316,7 @@ impl<D: Dynamics> RunState<D> {
     ) -> Result<Self, RunError> {
         equilibrate_and_switch_on(&mut sim, &params, progress)?;
         let engine_wall_s = started.elapsed().as_secs_f64();
-        let geometry = Geometry {
-            side: params.side(),
-            radius: params.a,
-            mass: params.m,
-            v_r: params.v_r,
-        };
+        let geometry = params.geometry();
         let mf = params.mean_field();
         let unit = sim.energy_unit();
         let dt = params.sample_interval();
@@ -382,16 +372,6 @@ impl<D: Dynamics> RunState<D> {
         self.sim.time()
     }
 
-    /// The geometry of the gas.
-    fn geometry(&self) -> Geometry {
-        Geometry {
-            side: self.params.side(),
-            radius: self.params.a,
-            mass: self.params.m,
-            v_r: self.params.v_r,
-        }
-    }
-
     /// Time of the next sample, if any is left.
     pub fn next_sample_time(&self) -> Option<f64> {
         self.times.get(self.next).copied()
@@ -430,7 +410,7 @@ impl<D: Dynamics> RunState<D> {
             return Ok(());
         };
         let k = self.next;
-        let geometry = self.geometry();
+        let geometry = self.params.geometry();
         let sim = &mut self.sim;
         let clock = Instant::now();
         sim.advance_to(t)?;

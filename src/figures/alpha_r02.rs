@@ -36,25 +36,29 @@ impl Figure for AlphaR02 {
     }
 
     fn reduce(&self, runs: &[(&Point, Vec<&RunRecord>)]) -> Result<Reduced, String> {
-        let mut out = alpha_curves(self.name(), runs, |p| p.delta);
-        out.series.push(Series::data(
+        let (csv, json, mut series) = alpha_curves(self.name(), runs, |p| p.delta);
+        series.push(Series::data(
             "paper",
             PAPER_ALPHA.iter().map(|p| (p.0, p.1)).collect(),
             PAPER_ALPHA.iter().map(|p| p.2).collect(),
             COLORS[6],
         ));
-        out.series.push(Series::dashed(
+        series.push(Series::dashed(
             "large-velocity theory (3 - 2δ)/2",
             vec![(-0.5, 2.0), (0.5, 1.0)],
             COLORS[6],
         ));
-        out.chart = Chart {
-            title: "α at r = 0.2, N = 1089",
-            x_label: "δ",
-            y_label: "α",
-            log_y: false,
-            legend_left: false,
-        };
-        Ok(out)
+        Ok(Reduced {
+            csv,
+            json,
+            chart: Chart {
+                title: "α at r = 0.2, N = 1089",
+                x_label: "δ",
+                y_label: "α",
+                log_y: false,
+                legend_left: false,
+            },
+            series,
+        })
     }
 }

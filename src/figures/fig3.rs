@@ -10,7 +10,7 @@ use serde_json::json;
 use super::distribution::{BINS, BOOTSTRAP, MIN_COUNT, RANGE, alpha, paper_style};
 use super::ensemble::RunRecord;
 use super::plan::{Budget, Point, base, point, steady_run};
-use super::plot::{COLORS, Series};
+use super::plot::{COLORS, Chart, Series};
 use super::{Curves, Figure, Reduced};
 use crate::physics::Params;
 
@@ -45,26 +45,30 @@ impl Figure for Fig3 {
     }
 
     fn reduce(&self, runs: &[(&Point, Vec<&RunRecord>)]) -> Result<Reduced, String> {
-        let mut out = alpha_curves(self.name(), runs, |p| p.r);
-        out.series.push(Series::data(
+        let (csv, json, mut series) = alpha_curves(self.name(), runs, |p| p.r);
+        series.push(Series::data(
             "paper (N = 1089 at 0.9, 11025 at 0.95)",
             PAPER_ALPHA.iter().map(|p| (p.0, p.1)).collect(),
             PAPER_ALPHA.iter().map(|p| p.2).collect(),
             COLORS[6],
         ));
-        out.series.push(Series::dashed(
+        series.push(Series::dashed(
             "Gaussian α = 2",
             vec![(0.3, 2.0), (1.0, 2.0)],
             COLORS[6],
         ));
-        out.chart = super::plot::Chart {
-            title: "α of f(v_x) against r (δ = 1)",
-            legend_left: true,
-            x_label: "restitution r",
-            y_label: "α",
-            log_y: false,
-        };
-        Ok(out)
+        Ok(Reduced {
+            csv,
+            json,
+            chart: Chart {
+                title: "α of f(v_x) against r (δ = 1)",
+                legend_left: true,
+                x_label: "restitution r",
+                y_label: "α",
+                log_y: false,
+            },
+            series,
+        })
     }
 }
 
@@ -75,7 +79,7 @@ pub(super) fn alpha_curves(
     name: &str,
     runs: &[(&Point, Vec<&RunRecord>)],
     x: impl Fn(&Params) -> f64,
-) -> Reduced {
+) -> (String, serde_json::Value, Vec<Series>) {
     let mut csv = String::from(
         "label,n,r,delta,runs,alpha,alpha_err,alpha_weighted,alpha_weighted_err,f0,b,kurtosis,bins_fitted\n",
     );
@@ -136,21 +140,14 @@ pub(super) fn alpha_curves(
             COLORS[k],
         ));
     }
-    Reduced {
+    (
         csv,
-        json: json!({"figure": name, "points": pts_json,
+        json!({"figure": name, "points": pts_json,
             "fit": {"model": "f0 exp(-B |v_x - <v_x>|^alpha), v_x in units of its rms per run",
                     "range": format!("bins with at least {MIN_COUNT} counts within ±{RANGE}"),
                     "binning": format!("{BINS} bins of width {}", 2.0 * RANGE / BINS as f64),
                     "error": format!("bootstrap over runs, {BOOTSTRAP} resamples"),
                     "plotted": "unweighted least squares of ln f"}}),
-        chart: super::plot::Chart {
-            title: "",
-            x_label: "",
-            y_label: "",
-            log_y: false,
-            legend_left: false,
-        },
         series,
-    }
+    )
 }

@@ -10,6 +10,7 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
+use super::disk::Geometry;
 use super::live::LIVE;
 use super::theory::MeanField;
 
@@ -266,6 +267,16 @@ impl Params {
     /// Side of the periodic square box, `L = sqrt(N π a² / ν)`, m.
     pub fn side(&self) -> f64 {
         (self.n as f64 * PI * self.a * self.a / self.nu).sqrt()
+    }
+
+    /// The box and the disks' radius, mass and reference speed.
+    pub fn geometry(&self) -> Geometry {
+        Geometry {
+            side: self.side(),
+            radius: self.a,
+            mass: self.m,
+            v_r: self.v_r,
+        }
     }
 
     /// Number density `n = N / L²`, m⁻².
