@@ -337,6 +337,7 @@ impl Controls {
             .map(|(&t, &y)| [t, y])
             .collect();
         Plot::new("temperature")
+            .show_background(false)
             .height(height)
             .legend(Legend::default())
             .x_axis_label("t (s)")
@@ -389,6 +390,7 @@ impl Controls {
                     .collect()
             });
             Plot::new("distribution")
+                .show_background(false)
                 .height(height)
                 .legend(Legend::default())
                 .x_axis_label("v_x / rms")

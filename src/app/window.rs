@@ -365,14 +365,23 @@ impl App {
         let mut view = self.view;
         let output = self.egui_ctx.run_ui(raw, |ui| {
             controls.shortcuts(ui.ctx());
-            egui::Panel::bottom("status").show(ui, |ui| {
-                controls.status_line(ui, latest);
-            });
+            // The panels leave their fill to the frame's clear colour: on a
+            // software rasteriser egui's fragment shader costs about 70 ns a
+            // pixel, and the panels' fills were half the frame
+            // (docs/performance.md).
+            let clear_panel = egui::Frame::side_top_panel(ui.style()).fill(egui::Color32::TRANSPARENT);
+            egui::Panel::bottom("status")
+                .frame(clear_panel)
+                .show(ui, |ui| {
+                    controls.status_line(ui, latest);
+                });
             egui::Panel::right("plots")
+                .frame(clear_panel)
                 .resizable(true)
                 .default_size(380.0)
                 .show(ui, |ui| controls.plots(ui, latest));
             egui::Panel::left("controls")
+                .frame(clear_panel)
                 .resizable(true)
                 .default_size(340.0)
                 .show(ui, |ui| {
@@ -481,10 +490,14 @@ impl App {
         let want_shot = requests.screenshot
             || (self.options.screenshot.is_some()
                 && self.options.frames.is_some_and(|n| self.frames + 1 >= n));
-        let clear = match &self.scene {
-            Some(s) => gfx.disks.clear_color(s),
-            None => wgpu::Color::BLACK,
-        };
+        // the panels' colour: they are drawn without a fill of their own
+        let clear = gfx.disks.encode_color(
+            self.egui_ctx
+                .global_style()
+                .visuals
+                .panel_fill
+                .to_normalized_gamma_f32(),
+        );
         let draw = |encoder: &mut wgpu::CommandEncoder,
                     view: &wgpu::TextureView,
                     gfx: &Graphics,

@@ -121,7 +121,13 @@ impl DiskRenderer {
     /// The colour to clear the target with (the surround of `scene`), in
     /// the target's encoding.
     pub fn clear_color(&self, scene: &Scene) -> wgpu::Color {
-        let c = self.encode(scene.surround);
+        self.encode_color(scene.surround)
+    }
+
+    /// `c` (sRGB-encoded RGBA in [0, 1]) as a clear colour in the target's
+    /// encoding.
+    pub fn encode_color(&self, c: Rgba) -> wgpu::Color {
+        let c = self.encode(c);
         wgpu::Color {
             r: c[0] as f64,
             g: c[1] as f64,
