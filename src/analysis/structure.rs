@@ -49,6 +49,11 @@ pub struct HexaticOrder {
 }
 
 impl HexaticOrder {
+    /// The q6 of the last [`HexaticOrder::compute`] (empty before it).
+    pub fn values(&self) -> &[f64] {
+        &self.q6
+    }
+
     /// The q6 of every disk at `positions` (see [`local_hexatic_order`]).
     pub fn compute(&mut self, positions: &[[f64; 2]], side: f64, sigma: f64) -> &[f64] {
         let n = positions.len();

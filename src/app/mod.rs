@@ -3,6 +3,7 @@
 //! the simulation thread.
 
 pub mod mailbox;
+pub mod recorder;
 pub mod simulation_thread;
 pub mod ui;
 pub mod window;

@@ -5,6 +5,7 @@
 
 use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::sync::Arc;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::mpsc::{Receiver, Sender, TryRecvError, channel};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
@@ -12,6 +13,7 @@ use std::time::{Duration, Instant};
 use super::mailbox::Mailbox;
 use crate::analysis::fit::{StretchedExponential, Weighting, fit_stretched_exponential};
 use crate::analysis::histogram::Histogram;
+use crate::analysis::structure::{HexaticOrder, crystalline_fraction};
 use crate::experiment::run::{equilibrate_and_switch_on, initial_simulation, resolved};
 use crate::physics::live::LiveField;
 use crate::physics::settings::Settings;
@@ -37,6 +39,10 @@ pub enum Command {
     SetSpeed(Option<f64>),
     /// Which per-disk colour data to compute.
     SetColorMode(ColorMode),
+    /// Whether to measure the crystalline fraction (the cluster measure)
+    /// with every snapshot; it costs one pass of the local hexatic order
+    /// over the disks, so it is on only while the window shows it.
+    SetClusterMeasure(bool),
     /// End the thread.
     Quit,
 }
@@ -92,6 +98,12 @@ pub struct Snapshot {
     pub real_time_factor: f64,
     /// `(t, T)` since the last reset (at most [`HISTORY`] points).
     pub history: Vec<[f64; 2]>,
+    /// Crystalline fraction now ([`crystalline_fraction`]), when measured
+    /// ([`Command::SetClusterMeasure`]).
+    pub crystalline_fraction: Option<f64>,
+    /// `(t, crystalline fraction)` since the last reset, one point per
+    /// snapshot while measured (at most [`HISTORY`] points).
+    pub clusters: Vec<[f64; 2]>,
     /// `(t, T)` at the last parameter change: the start of the mean-field
     /// solution the window draws.
     pub change: [f64; 2],
@@ -137,6 +149,36 @@ pub const DISTRIBUTION_BINS: usize = 120;
 /// Half-width of the distribution, in units of the rms velocity component.
 pub const DISTRIBUTION_RANGE: f64 = 8.0;
 
+/// A time series of at most [`HISTORY`] points: when full, every other
+/// point is dropped and points are kept at half the rate from then on.
+#[derive(Clone, Debug, Default)]
+struct Series {
+    points: Vec<[f64; 2]>,
+    /// Keep one point of this many.
+    stride: usize,
+    /// Points offered since the last one kept.
+    skip: usize,
+}
+
+impl Series {
+    fn push(&mut self, point: [f64; 2]) {
+        let stride = self.stride.max(1);
+        if self.skip == 0 {
+            self.points.push(point);
+            if self.points.len() >= HISTORY {
+                let kept: Vec<[f64; 2]> = self.points.iter().step_by(2).copied().collect();
+                self.points = kept;
+                self.stride = 2 * stride;
+            }
+        }
+        self.skip = (self.skip + 1) % self.stride.max(1);
+    }
+
+    fn clear(&mut self) {
+        *self = Series::default();
+    }
+}
+
 /// The engine with everything the window needs around it; driven by
 /// [`run`] on its own thread, and directly by tests.
 pub struct Worker {
@@ -146,9 +188,11 @@ pub struct Worker {
     paused: bool,
     speed: Option<f64>,
     color_mode: ColorMode,
-    history: Vec<[f64; 2]>,
-    history_stride: usize,
-    history_skip: usize,
+    history: Series,
+    measure_clusters: bool,
+    clusters: Series,
+    crystalline: Option<f64>,
+    hexatic: HexaticOrder,
     change: [f64; 2],
     histogram: Histogram,
     samples: u64,
@@ -161,6 +205,9 @@ pub struct Worker {
     /// The velocity distribution with its fit, and when it was made (a fit
     /// is remade at most every [`DISTRIBUTION_EVERY`]).
     distribution: Option<(Instant, VelocityDistribution)>,
+    /// Simulated time not to run past (the slowest other side of the
+    /// compare view plus one slice), s.
+    limit: f64,
 }
 
 /// The velocity distribution's fit is remade at most this often.
@@ -176,9 +223,11 @@ impl Worker {
             paused: false,
             speed: None,
             color_mode: ColorMode::Uniform,
-            history: Vec::new(),
-            history_stride: 1,
-            history_skip: 0,
+            history: Series::default(),
+            measure_clusters: false,
+            clusters: Series::default(),
+            crystalline: None,
+            hexatic: HexaticOrder::default(),
             change: [0.0, 0.0],
             histogram: Histogram::new(-DISTRIBUTION_RANGE, DISTRIBUTION_RANGE, DISTRIBUTION_BINS),
             samples: 0,
@@ -188,6 +237,7 @@ impl Worker {
             real_time_factor: 0.0,
             refusal: None,
             distribution: None,
+            limit: f64::INFINITY,
         }
     }
 
@@ -226,8 +276,8 @@ impl Worker {
             Ok(sim) => {
                 self.params = new;
                 self.history.clear();
-                self.history_stride = 1;
-                self.history_skip = 0;
+                self.clusters.clear();
+                self.crystalline = None;
                 self.reset_distribution();
                 self.on = sim.tallies();
                 self.rate_clock = (Instant::now(), self.on.counts.collisions, 0.0);
@@ -299,6 +349,12 @@ impl Worker {
             },
             Command::SetSpeed(s) => self.speed = s.filter(|v| v.is_finite() && *v > 0.0),
             Command::SetColorMode(m) => self.color_mode = m,
+            Command::SetClusterMeasure(on) => {
+                self.measure_clusters = on;
+                if !on {
+                    self.crystalline = None;
+                }
+            }
             Command::Quit => return false,
         }
         true
@@ -331,6 +387,19 @@ impl Worker {
                 .max(1e-12);
             1.0 / self.params.mean_field().collision_frequency(t)
         }
+    }
+
+    /// The most simulated time one call of [`Worker::run_for`] advances:
+    /// ten driving periods (or mean free times).
+    fn slice(&self) -> f64 {
+        10.0 * self.step_length()
+    }
+
+    /// Whether the worker waits for the other sides of the compare view.
+    pub fn is_held(&self) -> bool {
+        self.sim
+            .as_ref()
+            .is_some_and(|s| self.is_running() && s.time() >= self.limit)
     }
 
     /// Whether time should pass.
@@ -375,25 +444,17 @@ impl Worker {
         };
         // at most ten driving periods (or mean free times) per chunk, so
         // commands are read and snapshots published often
-        let chunk = target.min(t0 + 10.0 * self.step_length());
-        self.advance_to(chunk);
+        let chunk = target.min(t0 + self.slice()).min(self.limit);
+        if chunk > t0 {
+            self.advance_to(chunk);
+        }
     }
 
     fn record(&mut self) {
         let Some(sim) = &self.sim else { return };
         // The temperature from the engine's running kinetic energy, not a
         // sum over all disks (this runs after every slice of simulation).
-        let point = [sim.time(), sim.running_temperature()];
-        if self.history_skip == 0 {
-            self.history.push(point);
-            if self.history.len() >= HISTORY {
-                // thin: keep every other point and halve the rate
-                let kept: Vec<[f64; 2]> = self.history.iter().step_by(2).copied().collect();
-                self.history = kept;
-                self.history_stride *= 2;
-            }
-        }
-        self.history_skip = (self.history_skip + 1) % self.history_stride;
+        self.history.push([sim.time(), sim.running_temperature()]);
         // velocity distribution, relative to the rms component (two passes
         // over the disks, nothing copied)
         let vx = || sim.disks().iter().map(|d| d.vel[0]);
@@ -475,6 +536,8 @@ impl Worker {
             collisions_per_s: 0.0,
             real_time_factor: 0.0,
             history: Vec::new(),
+            crystalline_fraction: None,
+            clusters: Vec::new(),
             change: [0.0, 0.0],
             distribution: None,
             status: self.status.clone(),
@@ -514,7 +577,26 @@ impl Worker {
         if self.color_mode == ColorMode::Speed {
             s.gas.velocities.extend(sim.disks().iter().map(|d| d.vel));
         }
-        s.color_values = picture::color_values(&s.gas, self.color_mode);
+        // the hexatic order once, for the cluster measure and the colours
+        let structure = self.measure_clusters || self.color_mode == ColorMode::Structure;
+        if structure {
+            let q6 = self
+                .hexatic
+                .compute(&s.gas.positions, s.gas.side, s.gas.diameter());
+            if self.measure_clusters {
+                let f = crystalline_fraction(q6);
+                self.crystalline = Some(f);
+                if self.clusters.points.last().is_none_or(|p| p[0] < s.gas.time) {
+                    self.clusters.push([s.gas.time, f]);
+                }
+            }
+        }
+        if self.color_mode == ColorMode::Structure {
+            s.color_values.clear();
+            s.color_values.extend_from_slice(self.hexatic.values());
+        } else {
+            s.color_values = picture::color_values(&s.gas, self.color_mode);
+        }
         let since_on = (sim.tallies() - self.on).counts;
         let running = self.is_running();
         s.params.clone_from(&self.params);
@@ -524,7 +606,9 @@ impl Worker {
         s.tc_activations = since_on.tc_activations;
         s.collisions_per_s = if running { self.collisions_per_s } else { 0.0 };
         s.real_time_factor = if running { self.real_time_factor } else { 0.0 };
-        s.history.clone_from(&self.history);
+        s.history.clone_from(&self.history.points);
+        s.crystalline_fraction = self.crystalline;
+        s.clusters.clone_from(&self.clusters.points);
         s.change = self.change;
         s.distribution = distribution;
         s.status.clone_from(&self.status);
@@ -562,6 +646,41 @@ impl Drop for SimulationHandle {
     }
 }
 
+/// The simulated times of the sides of the compare view, shared between
+/// their threads: no side runs more than a slice ahead of the slowest, so
+/// the sides show the same moment (and a side that waits leaves its core
+/// to the other). A side that is not running counts as infinitely far
+/// ahead, so it holds nobody back.
+#[derive(Debug)]
+pub struct Pace {
+    times: Vec<AtomicU64>,
+}
+
+impl Pace {
+    /// The clock of `sides` sides, none of them running yet.
+    pub fn new(sides: usize) -> Arc<Pace> {
+        Arc::new(Pace {
+            times: (0..sides)
+                .map(|_| AtomicU64::new(f64::INFINITY.to_bits()))
+                .collect(),
+        })
+    }
+
+    fn set(&self, side: usize, t: f64) {
+        self.times[side].store(t.to_bits(), Ordering::Relaxed);
+    }
+
+    /// The earliest time of the sides other than `side` (∞ if none).
+    fn slowest_other(&self, side: usize) -> f64 {
+        self.times
+            .iter()
+            .enumerate()
+            .filter(|&(k, _)| k != side)
+            .map(|(_, t)| f64::from_bits(t.load(Ordering::Relaxed)))
+            .fold(f64::INFINITY, f64::min)
+    }
+}
+
 /// Least time between published snapshots. A snapshot is published only
 /// once the window has taken the one before (at most one per drawn frame),
 /// or at once after a command.
@@ -569,13 +688,24 @@ pub const PUBLISH_EVERY: Duration = Duration::from_millis(15);
 
 /// Starts the simulation thread for `params`.
 pub fn spawn(params: Params) -> SimulationHandle {
+    spawn_paced(params, None)
+}
+
+/// Starts the simulation thread for `params` as side `k` of `pace`
+/// (kept within a slice of the other sides' simulated time).
+pub fn spawn_paced(params: Params, pace: Option<(Arc<Pace>, usize)>) -> SimulationHandle {
     let (tx, rx) = channel();
     let mailbox = Arc::new(Mailbox::new());
     let spent = Arc::new(Mailbox::new());
     let (out, back) = (Arc::clone(&mailbox), Arc::clone(&spent));
     let thread = std::thread::Builder::new()
         .name("simulation".into())
-        .spawn(move || run(params, rx, out, back))
+        .spawn(move || {
+            run(params, rx, out, back, pace.as_ref());
+            if let Some((pace, k)) = &pace {
+                pace.set(*k, f64::INFINITY);
+            }
+        })
         .expect("the simulation thread starts");
     SimulationHandle {
         commands: tx,
@@ -592,6 +722,7 @@ fn run(
     commands: Receiver<Command>,
     out: Arc<Mailbox<Snapshot>>,
     spent: Arc<Mailbox<Snapshot>>,
+    pace: Option<&(Arc<Pace>, usize)>,
 ) {
     let mut worker = Worker::new(params);
     let mut pending: Option<Snapshot> = None;
@@ -625,10 +756,15 @@ fn run(
             }
             changed = true;
         }
-        // 2. a slice of simulated time
+        // 2. a slice of simulated time (not past the other sides)
         let elapsed = last_run.elapsed();
         last_run = Instant::now();
-        if worker.is_running() {
+        if let Some((pace, k)) = pace {
+            worker.limit = pace.slowest_other(*k) + worker.slice();
+        }
+        if worker.is_held() {
+            std::thread::sleep(Duration::from_millis(1));
+        } else if worker.is_running() {
             if let Err(p) =
                 catch_unwind(AssertUnwindSafe(|| worker.run_for(PUBLISH_EVERY, elapsed)))
             {
@@ -657,6 +793,13 @@ fn run(
                 pending = Some(back);
             }
             last_publish = Instant::now();
+        }
+        if let Some((pace, k)) = pace {
+            let t = match &worker.sim {
+                Some(sim) if worker.is_running() => sim.time(),
+                _ => f64::INFINITY,
+            };
+            pace.set(*k, t);
         }
         if worker.speed.is_some() && worker.is_running() {
             std::thread::sleep(Duration::from_millis(2));

@@ -20,7 +20,79 @@ pub struct WindowRequests {
     pub toggle_fullscreen: bool,
     /// Reset zoom and pan.
     pub reset_view: bool,
+    /// Open (`Some(true)`) or close the second side of the compare view.
+    pub compare: Option<bool>,
+    /// Start or stop recording the gas view.
+    pub toggle_recording: bool,
 }
+
+/// Which sides of the compare view the controls act on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Linked {
+    /// Both sides (a live change reaches both, each keeps its other values).
+    Both,
+    /// The left side only.
+    Left,
+    /// The right side only.
+    Right,
+}
+
+/// The parameters of one side, as the controls edit them.
+#[derive(Clone, Debug)]
+pub struct SideControls {
+    /// Parameters being edited (live ones are sent at once, the rest on reset).
+    pub params: Params,
+    /// Preset name last chosen.
+    pub preset: Option<String>,
+    /// Number of the last refusal shown.
+    refusals_seen: u64,
+}
+
+impl SideControls {
+    /// A side starting from `params`.
+    pub fn new(params: Params, preset: Option<String>) -> Self {
+        SideControls {
+            params,
+            preset,
+            refusals_seen: 0,
+        }
+    }
+
+    /// How the side is named on screen: its preset, or its δ and r.
+    pub fn label(&self) -> String {
+        let p = &self.params;
+        match &self.preset {
+            Some(name) => format!("{name} · δ = {} · r = {}", p.delta, p.r),
+            None => format!("δ = {} · r = {}", p.delta, p.r),
+        }
+    }
+}
+
+/// The paper's contrast to `p`: the same gas driven homogeneously (δ = 0),
+/// or multiplicatively (δ = 1) when `p` is driven homogeneously already.
+pub fn contrast(p: &Params) -> Params {
+    let mut q = p.clone();
+    q.delta = if p.delta != 0.0 { 0.0 } else { 1.0 };
+    q
+}
+
+/// The names of the sides, left to right.
+pub const SIDE_NAMES: [&str; 2] = ["left", "right"];
+
+/// Each side's colour in the plots of the compare view.
+pub const SIDE_COLORS: [Color32; 2] = [
+    Color32::from_rgb(40, 90, 200),
+    Color32::from_rgb(230, 110, 0),
+];
+
+/// Time windows of the time plots: the last so many simulated seconds, or
+/// everything since the reset.
+const PLOT_WINDOWS: [(Option<f64>, &str); 4] = [
+    (Some(10.0), "last 10 s"),
+    (Some(60.0), "last 60 s"),
+    (Some(600.0), "last 600 s"),
+    (None, "since reset"),
+];
 
 /// Speed choices: simulated seconds per wall second.
 const SPEEDS: [(Option<f64>, &str); 6] = [
@@ -34,10 +106,10 @@ const SPEEDS: [(Option<f64>, &str); 6] = [
 
 /// What the controls hold between frames.
 pub struct Controls {
-    /// Parameters being edited (live ones are sent at once, the rest on reset).
-    pub params: Params,
-    /// Preset name last chosen.
-    pub preset: Option<String>,
+    /// One entry per gas on screen (two in the compare view).
+    pub sides: Vec<SideControls>,
+    /// Which sides the controls act on in the compare view.
+    pub linked: Linked,
     /// Paused?
     pub paused: bool,
     /// Index into the speed choices.
@@ -48,65 +120,121 @@ pub struct Controls {
     pub projector: bool,
     /// Large interface scale.
     pub large: bool,
-    /// Commands to send this frame.
-    pub outbox: Vec<Command>,
+    /// Commands to send this frame, each with the side it is for.
+    pub outbox: Vec<(usize, Command)>,
+    /// Show the crystalline fraction against time (measured only while shown).
+    pub show_clusters: bool,
+    /// Index into the time windows of the time plots.
+    pub plot_window: usize,
+    /// Whether the gas view is being recorded (set by the window).
+    pub recording: bool,
     /// Window requests this frame.
     pub requests: WindowRequests,
     /// Last message to show (screenshot written, errors).
     pub message: Option<String>,
     /// Frames per second, measured by the window.
     pub fps: f64,
-    /// Number of the last refusal shown.
-    refusals_seen: u64,
 }
 
 impl Controls {
     /// Controls starting from `params`.
     pub fn new(params: Params, preset: Option<String>) -> Self {
         Controls {
-            params,
-            preset,
+            sides: vec![SideControls::new(params, preset)],
+            linked: Linked::Both,
             paused: false,
             speed: 0,
             color_mode: ColorMode::Uniform,
             projector: false,
             large: false,
             outbox: Vec::new(),
+            show_clusters: true,
+            plot_window: 1,
+            recording: false,
             requests: WindowRequests::default(),
             message: None,
             fps: 0.0,
-            refusals_seen: 0,
         }
     }
 
-    /// Sets a live parameter as its slider would and queues its command.
-    pub fn set_live(&mut self, field: LiveField, value: f64) {
-        field.set(&mut self.params, value);
-        self.outbox.push(Command::SetLive(field, value));
+    /// The sides the controls act on now.
+    pub fn targets(&self) -> Vec<usize> {
+        match (self.sides.len(), self.linked) {
+            (1, _) | (_, Linked::Left) => vec![0],
+            (_, Linked::Right) => vec![1],
+            (n, Linked::Both) => (0..n).collect(),
+        }
     }
 
-    /// Takes in a new snapshot: a command the simulation refused is shown
-    /// as the panel's message, and the panel goes back to the parameters
-    /// the simulation holds.
-    pub fn receive(&mut self, snapshot: &Snapshot) {
+    /// The side whose values the sliders show.
+    fn shown(&self) -> usize {
+        if self.sides.len() > 1 && self.linked == Linked::Right {
+            1
+        } else {
+            0
+        }
+    }
+
+    /// Queues `command` for every side.
+    fn to_all(&mut self, command: Command) {
+        for k in 0..self.sides.len() {
+            self.outbox.push((k, command.clone()));
+        }
+    }
+
+    /// Sets a live parameter as its slider would, on the sides the
+    /// controls act on, and queues its commands.
+    pub fn set_live(&mut self, field: LiveField, value: f64) {
+        for k in self.targets() {
+            field.set(&mut self.sides[k].params, value);
+            self.outbox.push((k, Command::SetLive(field, value)));
+        }
+    }
+
+    /// Adds the right side of the compare view (the window starts its
+    /// simulation).
+    pub fn open_second(&mut self, side: SideControls) {
+        self.sides.truncate(1);
+        self.sides.push(side);
+        self.linked = Linked::Both;
+    }
+
+    /// Removes the right side.
+    pub fn close_second(&mut self) {
+        self.sides.truncate(1);
+    }
+
+    /// Takes in a new snapshot of side `k`: a command the simulation
+    /// refused is shown as the panel's message, and the side's controls go
+    /// back to the parameters the simulation holds.
+    pub fn receive(&mut self, k: usize, snapshot: &Snapshot) {
+        let many = self.sides.len() > 1;
+        let Some(side) = self.sides.get_mut(k) else {
+            return;
+        };
         if let Some((number, message)) = &snapshot.refusal
-            && self.refusals_seen < *number
+            && side.refusals_seen < *number
         {
-            self.refusals_seen = *number;
-            self.message = Some(message.clone());
-            self.params = snapshot.params.clone();
+            side.refusals_seen = *number;
+            self.message = Some(if many {
+                format!("{}: {message}", SIDE_NAMES[k])
+            } else {
+                message.clone()
+            });
+            side.params = snapshot.params.clone();
         }
     }
 
     /// Handles the keyboard shortcuts.
     pub fn shortcuts(&mut self, ctx: &egui::Context) {
-        let (space, r, s, f, n) = ctx.input(|i| {
+        let (space, r, s, f, n, g) = ctx.input(|i| {
             (
                 i.key_pressed(egui::Key::Space),
                 i.key_pressed(egui::Key::R),
                 i.key_pressed(egui::Key::S),
                 i.key_pressed(egui::Key::F) || i.key_pressed(egui::Key::F11),
                 i.key_pressed(egui::Key::N),
+                i.key_pressed(egui::Key::G),
             )
         });
         if ctx.egui_wants_keyboard_input() {
@@ -125,20 +253,42 @@ impl Controls {
             self.requests.toggle_fullscreen = true;
         }
         if n {
-            self.outbox.push(Command::Step);
-            self.paused = true;
+            self.step();
+        }
+        if g {
+            self.requests.toggle_recording = true;
         }
     }
 
     fn toggle_pause(&mut self) {
         self.paused = !self.paused;
-        self.outbox.push(Command::SetPaused(self.paused));
+        self.to_all(Command::SetPaused(self.paused));
     }
 
+    fn step(&mut self) {
+        self.to_all(Command::Step);
+        self.paused = true;
+    }
+
+    /// The speed chosen: simulated seconds per wall second, or `None` for
+    /// as fast as possible.
+    pub fn speed_setting(&self) -> Option<f64> {
+        SPEEDS[self.speed].0
+    }
+
+    /// Starts every side again from its parameters (as the Reset button).
+    pub fn reset_all(&mut self) {
+        self.reset();
+    }
+
+    /// Every side starts again from its parameters (together, so the
+    /// sides of the compare view keep the same simulated time).
     fn reset(&mut self) {
-        self.outbox
-            .push(Command::Reset(Box::new(self.params.clone())));
-        self.outbox.push(Command::SetPaused(self.paused));
+        for k in 0..self.sides.len() {
+            let p = Box::new(self.sides[k].params.clone());
+            self.outbox.push((k, Command::Reset(p)));
+            self.outbox.push((k, Command::SetPaused(self.paused)));
+        }
     }
 
     /// The control panel.
@@ -147,9 +297,23 @@ impl Controls {
         ui.label("Driven inelastic hard disks (Cafiero, Luding & Herrmann 2000)");
         ui.separator();
 
+        if self.sides.len() > 1 {
+            ui.horizontal(|ui| {
+                ui.label("controls act on");
+                for (choice, name) in [
+                    (Linked::Both, "both"),
+                    (Linked::Left, "left"),
+                    (Linked::Right, "right"),
+                ] {
+                    ui.selectable_value(&mut self.linked, choice, name)
+                        .on_hover_text("Which gas the sliders and presets change; Pause, Step and Reset act on both");
+                }
+            });
+        }
+        let shown = self.shown();
         ui.label(RichText::new("Live physics").strong());
         for live in &LIVE {
-            let mut value = live.field.get(&self.params);
+            let mut value = live.field.get(&self.sides[shown].params);
             let slider = egui::Slider::new(&mut value, live.slider.0..=live.slider.1)
                 .text(live.label())
                 .logarithmic(live.logarithmic)
@@ -158,7 +322,8 @@ impl Controls {
                 self.set_live(live.field, value);
             }
         }
-        let p = &mut self.params;
+        let before = self.sides[shown].params.clone();
+        let p = &mut self.sides[shown].params;
 
         ui.separator();
         ui.label(RichText::new("On reset").strong());
@@ -191,13 +356,32 @@ impl Controls {
             );
         });
 
+        // linked: what changed on the side shown changes on the others
+        let edited = self.sides[shown].params.clone();
+        for k in self.targets() {
+            let q = &mut self.sides[k].params;
+            if edited.n != before.n {
+                q.n = edited.n;
+            }
+            if edited.nu != before.nu {
+                q.nu = edited.nu;
+            }
+            if edited.f_dr != before.f_dr {
+                q.f_dr = edited.f_dr;
+            }
+            if edited.seed != before.seed {
+                q.seed = edited.seed;
+            }
+        }
+
         ui.separator();
         ui.label(RichText::new("Presets").strong());
         let mut chosen = None;
+        let current = self.sides[shown].preset.clone();
         ui.horizontal_wrapped(|ui| {
             for preset in PRESETS {
                 if ui
-                    .selectable_label(self.preset.as_deref() == Some(preset.name), preset.name)
+                    .selectable_label(current.as_deref() == Some(preset.name), preset.name)
                     .on_hover_text(preset.summary)
                     .clicked()
                 {
@@ -206,9 +390,24 @@ impl Controls {
             }
         });
         if let Some(preset) = chosen {
-            self.params = preset.params();
-            self.preset = Some(preset.name.to_string());
+            let name = Some(preset.name.to_string());
+            let targets = self.targets();
+            if targets.len() > 1 {
+                // both: the preset beside its contrast, the paper's point
+                self.sides[0] = SideControls::new(preset.params(), name);
+                self.sides[1] = SideControls::new(contrast(&preset.params()), None);
+            } else {
+                self.sides[targets[0]] = SideControls::new(preset.params(), name);
+            }
             self.reset();
+        }
+        let mut compare = self.sides.len() > 1;
+        if ui
+            .checkbox(&mut compare, "compare side by side")
+            .on_hover_text("A second gas beside the first, on its own thread: the same scene with the other kind of driving (δ = 0 against δ = 1), the paper's contrast")
+            .changed()
+        {
+            self.requests.compare = Some(compare);
         }
 
         ui.separator();
@@ -226,8 +425,7 @@ impl Controls {
                 .on_hover_text("Advance by one kick period and pause (N)")
                 .clicked()
             {
-                self.outbox.push(Command::Step);
-                self.paused = true;
+                self.step();
             }
             if ui
                 .button("Reset")
@@ -250,7 +448,7 @@ impl Controls {
                 "Simulated seconds per second of your time, or as fast as the computer can",
             );
         if self.speed != before {
-            self.outbox.push(Command::SetSpeed(SPEEDS[self.speed].0));
+            self.to_all(Command::SetSpeed(SPEEDS[self.speed].0));
         }
         let before = self.color_mode;
         ui.horizontal(|ui| {
@@ -265,7 +463,7 @@ impl Controls {
                 .on_hover_text("Colour by hexatic order: yellow inside crystals, dark in the gas");
         });
         if self.color_mode != before {
-            self.outbox.push(Command::SetColorMode(self.color_mode));
+            self.to_all(Command::SetColorMode(self.color_mode));
         }
         match self.color_mode {
             ColorMode::Uniform => {}
@@ -297,151 +495,313 @@ impl Controls {
             {
                 self.requests.reset_view = true;
             }
+            let record = if self.recording { "Stop recording" } else { "Record" };
+            if ui
+                .button(record)
+                .on_hover_text("Record the gas as an animated GIF in the working folder (G)")
+                .clicked()
+            {
+                self.requests.toggle_recording = true;
+            }
         });
         ui.checkbox(&mut self.large, "large interface")
             .on_hover_text("Bigger text and controls for the back of a room");
         ui.checkbox(&mut self.projector, "projector colours")
             .on_hover_text("Light background and high contrast for a projector; colour maps stay readable for colour-blind viewers");
-        ui.label(RichText::new("Keys: Space pause · N step · R reset · S screenshot · F fullscreen · wheel zoom · drag pan").small());
+        ui.label(RichText::new("Keys: Space pause · N step · R reset · S screenshot · G record · F fullscreen · wheel zoom · drag pan").small());
 
         if let Some(m) = &self.message {
             ui.label(RichText::new(m).small());
         }
     }
 
-    /// The live plots: T(t) and f(v_x), each taking half the height.
-    pub fn plots(&self, ui: &mut egui::Ui, snap: Option<&Snapshot>) {
-        let Some(s) = snap else {
+    /// The live plots, each side in its own colour in the compare view:
+    /// T(t) with T_mf (Eq. 4) and the solution of Eq. 3 from the last
+    /// change; f(v_x) with the Gaussian and the fit; and, while shown, the
+    /// crystalline fraction against time. The time plots show the chosen
+    /// recent window of simulated time.
+    pub fn plots(&mut self, ui: &mut egui::Ui, snaps: &[Option<&Snapshot>]) {
+        ui.horizontal(|ui| {
+            egui::ComboBox::from_id_salt("plot window")
+                .selected_text(PLOT_WINDOWS[self.plot_window].1)
+                .show_ui(ui, |ui| {
+                    for (k, (_, name)) in PLOT_WINDOWS.iter().enumerate() {
+                        ui.selectable_value(&mut self.plot_window, k, *name);
+                    }
+                })
+                .response
+                .on_hover_text("How much simulated time the time plots show");
+            if ui
+                .checkbox(&mut self.show_clusters, "clusters")
+                .on_hover_text("Plot the crystalline fraction (the share of disks with local hexatic order q6 ≥ 0.7) against time; measured only while shown")
+                .changed()
+            {
+                self.to_all(Command::SetClusterMeasure(self.show_clusters));
+            }
+        });
+        if snaps.iter().all(Option::is_none) {
             ui.label("waiting for the first snapshot…");
             return;
+        }
+        let compare = snaps.len() > 1;
+        let name = |base: &str, k: usize| {
+            if compare {
+                format!("{base} {}", SIDE_NAMES[k])
+            } else {
+                base.to_string()
+            }
         };
-        let height = (0.5 * ui.available_height() - 40.0).max(120.0);
-        ui.label(RichText::new("Temperature T(t)").strong())
-            .on_hover_text("Measured T, the mean-field steady state T_mf (Eq. 4) and the mean-field solution of Eq. 3 from the last change");
+        let plots = if self.show_clusters { 3.0 } else { 2.0 };
+        let height = ((ui.available_height() - 28.0 * plots) / plots - 8.0).max(100.0);
         // About one point per pixel column (the smallest and the largest
         // of each): a line of thousands of points costs the software
         // rasteriser more than the rest of the window.
         let columns = ui.available_width().max(50.0) as usize;
-        let history: PlotPoints = decimate(&s.history, columns).into();
-        let mf = s.params.mean_field();
-        let t_end = s.gas.time.max(s.change[0] + 1e-9);
-        let times: Vec<f64> = (0..=100)
-            .map(|k| s.change[0] + (t_end - s.change[0]) * k as f64 / 100.0)
-            .collect();
-        let rel: Vec<f64> = times.iter().map(|t| t - s.change[0]).collect();
-        let ode = mf.solve(s.change[1], &rel);
-        let ode_points: PlotPoints = times
+        let now = snaps
             .iter()
-            .zip(&ode)
-            .filter(|(_, y)| y.is_finite())
-            .map(|(&t, &y)| [t, y])
+            .flatten()
+            .map(|s| s.gas.time)
+            .fold(0.0, f64::max);
+        let from = PLOT_WINDOWS[self.plot_window].0.map(|w| now - w);
+        let recent = |points: &[[f64; 2]]| -> Vec<[f64; 2]> {
+            let start = from.map_or(0, |t0| points.partition_point(|p| p[0] < t0));
+            decimate(&points[start..], columns)
+        };
+        let legend = || {
+            Legend::default()
+                .background_alpha(0.55)
+                .position(egui_plot::Corner::LeftTop)
+        };
+        fn x_bounds<'a>(plot: Plot<'a>, from: Option<f64>, now: f64) -> Plot<'a> {
+            plot.include_x(from.map_or(0.0, |t0| t0.max(0.0)))
+                .include_x(now)
+        }
+
+        // Beside each other, each side's T is shown over its own T_mf
+        // (the paper's Fig. 2 ratio): the two gases' temperatures can
+        // differ by orders of magnitude.
+        let t_mf: Vec<Option<f64>> = snaps
+            .iter()
+            .map(|s| {
+                s.and_then(|s| s.params.mean_field().steady_temperature())
+                    .filter(|t| t.is_finite() && *t > 0.0)
+            })
             .collect();
-        Plot::new("temperature")
-            .show_background(false)
-            .height(height)
-            .legend(Legend::default())
-            .x_axis_label("t (s)")
-            .allow_scroll(false)
-            .include_y(0.0)
-            .show(ui, |plot| {
-                plot.line(Line::new("T", history).color(Color32::from_rgb(40, 90, 200)));
+        let ratio = compare && t_mf.iter().zip(snaps).all(|(t, s)| t.is_some() || s.is_none());
+        if ratio {
+            ui.label(RichText::new("Temperature over mean field, T / T_mf").strong())
+                .on_hover_text("Each side's measured T over its mean-field steady state T_mf (Eq. 4), with the mean-field solution of Eq. 3 from the last change (dashed); 1 is the mean-field prediction");
+        } else {
+            ui.label(RichText::new("Temperature T(t)").strong())
+                .on_hover_text("Measured T, the mean-field steady state T_mf (Eq. 4, dotted) and the mean-field solution of Eq. 3 from the last change (dashed)");
+        }
+        x_bounds(
+            Plot::new("temperature")
+                .show_background(false)
+                .height(height)
+                .legend(legend().position(egui_plot::Corner::LeftBottom))
+                .x_axis_label("t (s)")
+                .y_axis_label(if ratio { "T / T_mf" } else { "T = E / (N m v_r²)" })
+                .allow_scroll(false)
+                .include_y(0.0),
+            from,
+            now,
+        )
+        .show(ui, |plot| {
+            for (k, s) in snaps.iter().enumerate() {
+                let Some(s) = s else { continue };
+                let (data, theory, steady) = if compare {
+                    (SIDE_COLORS[k], SIDE_COLORS[k], SIDE_COLORS[k])
+                } else {
+                    (
+                        SIDE_COLORS[0],
+                        Color32::from_rgb(220, 120, 0),
+                        Color32::from_rgb(200, 30, 30),
+                    )
+                };
+                let scale = if ratio { t_mf[k].map_or(1.0, |t| 1.0 / t) } else { 1.0 };
+                let mut history = recent(&s.history);
+                for p in &mut history {
+                    p[1] *= scale;
+                }
+                plot.line(Line::new(name("T", k), history).color(data));
+                let mf = s.params.mean_field();
+                let t_start = from.map_or(s.change[0], |t0| t0.max(s.change[0]));
+                let t_end = s.gas.time.max(t_start + 1e-9);
+                let times: Vec<f64> = (0..=100)
+                    .map(|j| t_start + (t_end - t_start) * j as f64 / 100.0)
+                    .collect();
+                let rel: Vec<f64> = times.iter().map(|t| t - s.change[0]).collect();
+                let ode = mf.solve(s.change[1], &rel);
+                let ode_points: PlotPoints = times
+                    .iter()
+                    .zip(&ode)
+                    .filter(|(_, y)| y.is_finite())
+                    .map(|(&t, &y)| [t, y * scale])
+                    .collect();
+                // (unnamed beside each other: the legend keeps to the data)
+                let ode_name = if compare { String::new() } else { "Eq. 3 from last change".into() };
                 plot.line(
-                    Line::new("Eq. 3 from last change", ode_points)
-                        .color(Color32::from_rgb(220, 120, 0))
+                    Line::new(ode_name, ode_points)
+                        .color(theory)
                         .style(egui_plot::LineStyle::dashed_loose()),
                 );
-                if let Some(t_mf) = mf.steady_temperature()
+                if ratio {
+                    if k == 0 {
+                        plot.hline(
+                            HLine::new("T_mf", 1.0)
+                                .color(Color32::from_rgb(150, 150, 150))
+                                .style(egui_plot::LineStyle::dotted_dense()),
+                        );
+                    }
+                } else if let Some(t_mf) = mf.steady_temperature()
                     && t_mf.is_finite()
                 {
-                    plot.hline(HLine::new("T_mf", t_mf).color(Color32::from_rgb(200, 30, 30)));
+                    plot.hline(
+                        HLine::new(name("T_mf", k), t_mf)
+                            .color(steady)
+                            .style(egui_plot::LineStyle::dotted_dense()),
+                    );
                 }
-            });
+            }
+        });
 
         ui.label(RichText::new("Velocity distribution f(v_x)").strong())
             .on_hover_text("Histogram of v_x over its rms since the last change, log scale; the Gaussian of the same width and the fit f0 exp(-B |v|^α)");
-        if let Some(d) = &s.distribution {
-            let data: PlotPoints = d
-                .centers
-                .iter()
-                .zip(&d.density)
-                .zip(&d.counts)
-                .filter(|&((_, &f), &c)| c > 0 && f > 0.0)
-                .map(|((&v, &f), _)| [v, f.log10()])
-                .collect();
-            let gauss: PlotPoints = (0..=80)
-                .map(|k| {
-                    let v = -8.0 + 0.2 * k as f64;
-                    let f = (-0.5 * v * v).exp() / (2.0 * std::f64::consts::PI).sqrt();
-                    [v, f.log10()]
-                })
-                .filter(|p| p[1] > -7.0)
-                .collect();
-            let fit_label = d
-                .fit
-                .map(|f| format!("fit α = {:.2}", f.alpha))
-                .unwrap_or_else(|| "fit: too few data".into());
-            let fit_points: Option<PlotPoints> = d.fit.map(|f| {
-                (0..=80)
-                    .map(|k| {
-                        let v = -8.0 + 0.2 * k as f64;
-                        [v, f.at(v).log10()]
+        let mut fits = Vec::new();
+        Plot::new("distribution")
+            .show_background(false)
+            .height(height)
+            .legend(legend().position(egui_plot::Corner::RightTop))
+            .x_axis_label("v_x / rms")
+            .y_axis_label("f (log₁₀)")
+            .y_axis_formatter(|mark, _| format!("1e{}", mark.value.round()))
+            .allow_scroll(false)
+            .include_x(-8.0)
+            .include_x(8.0)
+            .include_y(-7.0)
+            .include_y(0.0)
+            .show(ui, |plot| {
+                let gauss: PlotPoints = (0..=80)
+                    .map(|j| {
+                        let v = -8.0 + 0.2 * j as f64;
+                        let f = (-0.5 * v * v).exp() / (2.0 * std::f64::consts::PI).sqrt();
+                        [v, f.log10()]
                     })
                     .filter(|p| p[1] > -7.0)
-                    .collect()
-            });
-            Plot::new("distribution")
-                .show_background(false)
-                .height(height)
-                .legend(Legend::default())
-                .x_axis_label("v_x / rms")
-                .y_axis_formatter(|mark, _| format!("1e{}", mark.value.round()))
-                .allow_scroll(false)
-                .show(ui, |plot| {
-                    plot.points(
-                        Points::new("f(v_x)", data)
-                            .radius(2.0)
-                            .color(Color32::from_rgb(40, 90, 200)),
-                    );
-                    plot.line(Line::new("Gaussian", gauss).color(Color32::from_rgb(120, 120, 120)));
-                    if let Some(fp) = fit_points {
-                        plot.line(
-                            Line::new(fit_label.clone(), fp).color(Color32::from_rgb(220, 120, 0)),
-                        );
+                    .collect();
+                plot.line(Line::new("Gaussian", gauss).color(Color32::from_rgb(120, 120, 120)));
+                for (k, s) in snaps.iter().enumerate() {
+                    let Some(d) = s.and_then(|s| s.distribution.as_ref()) else {
+                        continue;
+                    };
+                    let data: PlotPoints = d
+                        .centers
+                        .iter()
+                        .zip(&d.density)
+                        .zip(&d.counts)
+                        .filter(|&((_, &f), &c)| c > 0 && f > 0.0)
+                        .map(|((&v, &f), _)| [v, f.log10()])
+                        .collect();
+                    let (points, fit_color) = if compare {
+                        (SIDE_COLORS[k], SIDE_COLORS[k])
+                    } else {
+                        (SIDE_COLORS[0], Color32::from_rgb(220, 120, 0))
+                    };
+                    plot.points(Points::new(name("f(v_x)", k), data).radius(2.0).color(points));
+                    let fit_label = d
+                        .fit
+                        .map(|f| format!("fit α = {:.2}", f.alpha))
+                        .unwrap_or_else(|| "fit: too few data".into());
+                    if let Some(f) = d.fit {
+                        let fit_points: PlotPoints = (0..=80)
+                            .map(|j| {
+                                let v = -8.0 + 0.2 * j as f64;
+                                [v, f.at(v).log10()]
+                            })
+                            .filter(|p| p[1] > -7.0)
+                            .collect();
+                        plot.line(Line::new(name(&fit_label, k), fit_points).color(fit_color));
                     }
-                });
-            ui.label(format!("{fit_label} from {} samples", d.samples));
+                    fits.push(format!(
+                        "{}{fit_label} from {} samples",
+                        if compare { format!("{}: ", SIDE_NAMES[k]) } else { String::new() },
+                        d.samples
+                    ));
+                }
+            });
+        for f in fits {
+            ui.label(f);
+        }
+
+        if self.show_clusters {
+            ui.label(RichText::new("Clusters: crystalline fraction").strong())
+                .on_hover_text("Share of disks whose local hexatic order q6 is at least 0.7: near 0 in a homogeneous gas, large once crystalline clusters form (Fig. 1)");
+            x_bounds(
+                Plot::new("clusters")
+                    .show_background(false)
+                    .height(height)
+                    .legend(legend())
+                    .x_axis_label("t (s)")
+                    .y_axis_label("crystalline fraction")
+                    .allow_scroll(false)
+                    .include_y(0.0)
+                    .include_y(1.0),
+                from,
+                now,
+            )
+            .show(ui, |plot| {
+                for (k, s) in snaps.iter().enumerate() {
+                    let Some(s) = s else { continue };
+                    plot.line(
+                        Line::new(name("crystalline", k), recent(&s.clusters))
+                            .color(SIDE_COLORS[k]),
+                    );
+                }
+            });
         }
     }
 
-    /// The status line.
-    pub fn status_line(&self, ui: &mut egui::Ui, snap: Option<&Snapshot>) {
-        ui.horizontal_wrapped(|ui| match snap {
-            None => {
-                ui.label("starting: building and equilibrating the gas…");
-            }
-            Some(s) => {
-                let state = match &s.status {
-                    Status::Running => "running",
-                    Status::Paused => "paused",
-                    Status::Failed(_) => "STOPPED",
-                };
-                let tc = if s.collisions > 0 {
-                    100.0 * s.tc_activations as f64 / s.collisions as f64
-                } else {
-                    0.0
-                };
-                ui.label(format!(
-                    "{state} · t = {:.3} s · T = {:.3e} · {:.3e} collisions/s · real-time × {:.3} · {:.0} fps · TC {} ({tc:.2}%) · N = {}",
-                    s.gas.time,
-                    s.temperature,
-                    s.collisions_per_s,
-                    s.real_time_factor,
-                    self.fps,
-                    s.tc_activations,
-                    s.gas.len()
-                ));
-            }
-        });
+    /// The status line of each side.
+    pub fn status_line(&self, ui: &mut egui::Ui, snaps: &[Option<&Snapshot>]) {
+        for (k, snap) in snaps.iter().enumerate() {
+            let prefix = if snaps.len() > 1 {
+                format!("{}: ", SIDE_NAMES[k])
+            } else {
+                String::new()
+            };
+            ui.horizontal_wrapped(|ui| match snap {
+                None => {
+                    ui.label(format!("{prefix}starting: building and equilibrating the gas…"));
+                }
+                Some(s) => {
+                    let state = match &s.status {
+                        Status::Running => "running",
+                        Status::Paused => "paused",
+                        Status::Failed(_) => "STOPPED",
+                    };
+                    let tc = if s.collisions > 0 {
+                        100.0 * s.tc_activations as f64 / s.collisions as f64
+                    } else {
+                        0.0
+                    };
+                    let crystal = s
+                        .crystalline_fraction
+                        .map(|f| format!(" · crystalline {:.1}%", 100.0 * f))
+                        .unwrap_or_default();
+                    ui.label(format!(
+                        "{prefix}{state} · t = {:.3} s · T = {:.3e} · {:.3e} collisions/s · real-time × {:.3} · {:.0} fps · TC {} ({tc:.2}%) · N = {}{crystal}",
+                        s.gas.time,
+                        s.temperature,
+                        s.collisions_per_s,
+                        s.real_time_factor,
+                        self.fps,
+                        s.tc_activations,
+                        s.gas.len()
+                    ));
+                }
+            });
+        }
     }
 }
 

@@ -1,7 +1,9 @@
 //! The window: winit's event loop ([`ApplicationHandler`]), a wgpu surface
-//! on which the disk renderer draws the gas and egui draws the panel over
-//! it in the same frame, zoom and pan, screenshots, and the frame counter
-//! that scripted runs (`--frames N --screenshot FILE`) stop on.
+//! on which the disk renderer draws the gas (one side, or two side by side
+//! in the compare view, each fed by its own simulation thread) and egui
+//! draws the panel over it in the same frame, zoom and pan, screenshots,
+//! GIF recordings, and the frame counter that scripted runs
+//! (`--frames N --screenshot FILE`) stop on.
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -13,8 +15,9 @@ use winit::event::WindowEvent;
 use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::window::{Fullscreen, Window, WindowId};
 
-use super::simulation_thread::{Command, SimulationHandle, Snapshot, Status, spawn};
-use super::ui::Controls;
+use super::recorder::{Recorder, Recording};
+use super::simulation_thread::{Command, Pace, SimulationHandle, Snapshot, Status, spawn_paced};
+use super::ui::{Controls, SIDE_NAMES, SideControls, contrast};
 use crate::experiment::files;
 use crate::physics::Params;
 use crate::physics::live::LiveField;
@@ -44,6 +47,41 @@ pub struct WindowOptions {
     pub fullscreen: bool,
     /// First colour mode.
     pub color_mode: ColorMode,
+    /// A second gas beside the first (the compare view), with its preset.
+    pub compare: Option<(Params, Option<String>)>,
+    /// Record the gas view as an animated GIF into this file.
+    pub record: Option<PathBuf>,
+    /// Frames per second of wall time recorded.
+    pub record_fps: f64,
+}
+
+/// What a window session showed of one side, for scripts.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct SideReport {
+    /// `left` or `right`.
+    pub side: String,
+    /// Preset the side started from.
+    pub preset: Option<String>,
+    /// Restitution r, driving exponent δ and number of disks N in force.
+    pub r: f64,
+    /// Driving exponent δ.
+    pub delta: f64,
+    /// Number of disks N.
+    pub n: usize,
+    /// Last snapshot's simulated time, s.
+    pub time: f64,
+    /// Last snapshot's temperature.
+    pub temperature: f64,
+    /// Last snapshot's crystalline fraction (the cluster measure), when measured.
+    pub crystalline_fraction: Option<f64>,
+    /// Collisions per wall second, recently.
+    pub collisions_per_s: f64,
+    /// Simulated seconds per wall second, recently.
+    pub real_time_factor: f64,
+    /// Settings the engine held at the end.
+    pub engine: Option<super::simulation_thread::EngineSettings>,
+    /// Failure message of the simulation, if it stopped.
+    pub failure: Option<String>,
 }
 
 /// What a window session did, for scripts.
@@ -71,6 +109,11 @@ pub struct WindowReport {
     pub engine: Option<super::simulation_thread::EngineSettings>,
     /// Failure message of the simulation, if it stopped.
     pub failure: Option<String>,
+    /// Every side shown (one, or two in the compare view); the fields
+    /// above are the first side's.
+    pub sides: Vec<SideReport>,
+    /// The recording written, if any.
+    pub recording: Option<Recording>,
 }
 
 /// Why the window could not be used.
@@ -85,6 +128,9 @@ pub enum WindowError {
     /// Writing the screenshot failed.
     #[error("{0}")]
     Screenshot(String),
+    /// Writing the recording failed.
+    #[error("{0}")]
+    Recording(String),
 }
 
 struct Graphics {
@@ -93,22 +139,74 @@ struct Graphics {
     device: wgpu::Device,
     queue: wgpu::Queue,
     config: wgpu::SurfaceConfiguration,
-    disks: DiskRenderer,
+    /// One disk renderer per side.
+    disks: [DiskRenderer; 2],
     egui: egui_wgpu::Renderer,
     state: egui_winit::State,
     adapter: String,
 }
 
-struct App {
-    options: WindowOptions,
+/// One gas on screen: its simulation thread, its newest snapshot, the
+/// scene drawn from it, and where on screen.
+struct Side {
     sim: SimulationHandle,
-    controls: Controls,
     latest: Option<Snapshot>,
     scene: Option<Scene>,
     scene_dirty: bool,
+    area: egui::Rect,
+}
+
+impl Side {
+    /// Starts the simulation thread of `params` as side `k` of `pace`.
+    fn spawn(params: Params, color_mode: ColorMode, clusters: bool, pace: &Arc<Pace>, k: usize) -> Side {
+        let sim = spawn_paced(params, Some((Arc::clone(pace), k)));
+        if color_mode != ColorMode::Uniform {
+            let _ = sim.commands.send(Command::SetColorMode(color_mode));
+        }
+        let _ = sim.commands.send(Command::SetClusterMeasure(clusters));
+        Side {
+            sim,
+            latest: None,
+            scene: None,
+            scene_dirty: false,
+            area: egui::Rect::NOTHING,
+        }
+    }
+
+    /// What the session showed of this side.
+    fn report(&self, k: usize, controls: &Controls) -> SideReport {
+        let latest = self.latest.as_ref();
+        let p = latest.map_or_else(|| controls.sides[k].params.clone(), |s| s.params.clone());
+        SideReport {
+            side: SIDE_NAMES[k].into(),
+            preset: controls.sides.get(k).and_then(|c| c.preset.clone()),
+            r: p.r,
+            delta: p.delta,
+            n: p.n,
+            time: latest.map_or(0.0, |s| s.gas.time),
+            temperature: latest.map_or(f64::NAN, |s| s.temperature),
+            crystalline_fraction: latest.and_then(|s| s.crystalline_fraction),
+            collisions_per_s: latest.map_or(0.0, |s| s.collisions_per_s),
+            real_time_factor: latest.map_or(0.0, |s| s.real_time_factor),
+            engine: latest.map(|s| s.engine),
+            failure: latest.and_then(|s| match &s.status {
+                Status::Failed(m) => Some(m.clone()),
+                _ => None,
+            }),
+        }
+    }
+}
+
+struct App {
+    options: WindowOptions,
+    sides: Vec<Side>,
+    /// The sides' shared clock.
+    pace: Arc<Pace>,
+    controls: Controls,
     view: View,
-    disk_area: egui::Rect,
     egui_ctx: egui::Context,
+    recorder: Option<Recorder>,
+    recording: Option<Recording>,
     gfx: Option<Graphics>,
     frames: u64,
     opened: Instant,
@@ -123,27 +221,45 @@ struct App {
 /// Opens the window and runs until it is closed (or `frames` are drawn).
 pub fn run_window(options: WindowOptions) -> Result<WindowReport, WindowError> {
     let event_loop = EventLoop::new().map_err(|e| WindowError::NoDisplay(e.to_string()))?;
-    let sim = spawn(options.params.clone());
     let mut controls = Controls::new(options.params.clone(), options.preset.clone());
     controls.large = options.large;
     controls.projector = options.projector;
     controls.color_mode = options.color_mode;
-    if options.color_mode != ColorMode::Uniform {
-        let _ = sim.commands.send(Command::SetColorMode(options.color_mode));
+    let pace = Pace::new(2);
+    let mut sides = vec![Side::spawn(
+        options.params.clone(),
+        options.color_mode,
+        controls.show_clusters,
+        &pace,
+        0,
+    )];
+    if let Some((params, preset)) = &options.compare {
+        controls.open_second(SideControls::new(params.clone(), preset.clone()));
+        sides.push(Side::spawn(
+            params.clone(),
+            options.color_mode,
+            controls.show_clusters,
+            &pace,
+            1,
+        ));
     }
+    let recorder = match &options.record {
+        Some(path) => Some(Recorder::start(path, options.record_fps).map_err(WindowError::Recording)?),
+        None => None,
+    };
+    controls.recording = recorder.is_some();
     let egui_ctx = egui::Context::default();
     install_fonts(&egui_ctx);
     let mut app = App {
         fullscreen: options.fullscreen,
         options,
-        sim,
+        sides,
+        pace,
         controls,
-        latest: None,
-        scene: None,
-        scene_dirty: false,
         view: View::default(),
-        disk_area: egui::Rect::NOTHING,
         egui_ctx,
+        recorder,
+        recording: None,
         gfx: None,
         frames: 0,
         opened: Instant::now(),
@@ -162,11 +278,24 @@ pub fn run_window(options: WindowOptions) -> Result<WindowReport, WindowError> {
         Some(t) if app.frames > 1 => (app.frames - 1) as f64 / t.elapsed().as_secs_f64(),
         _ => 0.0,
     };
-    app.sim.stop();
+    for side in &mut app.sides {
+        side.sim.stop();
+    }
     if let Some(e) = app.error.take() {
         return Err(e);
     }
-    let latest = app.latest.as_ref();
+    if let Some(r) = app.recorder.take() {
+        let done = r.finish().map_err(WindowError::Recording)?;
+        eprintln!("recording saved: {} ({} frames)", done.path.display(), done.frames);
+        app.recording = Some(done);
+    }
+    let latest = app.sides[0].latest.as_ref();
+    let sides = app
+        .sides
+        .iter()
+        .enumerate()
+        .map(|(k, s)| s.report(k, &app.controls))
+        .collect();
     Ok(WindowReport {
         frames: app.frames,
         wall_s,
@@ -186,6 +315,8 @@ pub fn run_window(options: WindowOptions) -> Result<WindowReport, WindowError> {
             Status::Failed(m) => Some(m.clone()),
             _ => None,
         }),
+        sides,
+        recording: app.recording.take(),
     })
 }
 
@@ -281,7 +412,10 @@ impl App {
         config.usage |= wgpu::TextureUsages::RENDER_ATTACHMENT;
         config.present_mode = wgpu::PresentMode::AutoVsync;
         surface.configure(&device, &config);
-        let disks = DiskRenderer::new(&device, config.format);
+        let disks = [
+            DiskRenderer::new(&device, config.format),
+            DiskRenderer::new(&device, config.format),
+        ];
         let egui = egui_wgpu::Renderer::new(
             &device,
             config.format,
@@ -309,16 +443,74 @@ impl App {
         })
     }
 
-    fn rebuild_scene(&mut self) {
-        let Some(s) = &self.latest else { return };
+    /// The scenes of the sides whose snapshot changed.
+    fn rebuild_scenes(&mut self) {
         let palette = self.palette();
-        self.scene = Some(picture::scene(
-            &s.gas,
-            &s.color_values,
-            s.color_mode,
-            &palette,
-        ));
-        self.scene_dirty = false;
+        for side in &mut self.sides {
+            if !side.scene_dirty {
+                continue;
+            }
+            side.scene_dirty = false;
+            let Some(s) = &side.latest else { continue };
+            side.scene = Some(picture::scene(
+                &s.gas,
+                &s.color_values,
+                s.color_mode,
+                &palette,
+            ));
+        }
+    }
+
+    /// Opens or closes the right side of the compare view.
+    fn set_compare(&mut self, on: bool) {
+        if on && self.sides.len() == 1 {
+            let left = &self.controls.sides[0];
+            let params = contrast(&left.params);
+            self.controls
+                .open_second(SideControls::new(params.clone(), None));
+            let side = Side::spawn(
+                params,
+                self.controls.color_mode,
+                self.controls.show_clusters,
+                &self.pace,
+                1,
+            );
+            let _ = side.sim.commands.send(Command::SetSpeed(self.controls.speed_setting()));
+            if self.controls.paused {
+                let _ = side.sim.commands.send(Command::SetPaused(true));
+            }
+            self.sides.push(side);
+            // both start from switch-on together
+            self.controls.reset_all();
+        } else if !on && self.sides.len() > 1 {
+            self.controls.close_second();
+            self.sides.truncate(1);
+        }
+    }
+
+    /// Starts recording into a time-stamped GIF, or ends the recording.
+    fn toggle_recording(&mut self) {
+        match self.recorder.take() {
+            Some(r) => match r.finish() {
+                Ok(done) => {
+                    self.controls.message = Some(format!(
+                        "recording saved: {} ({} frames)",
+                        done.path.display(),
+                        done.frames
+                    ));
+                    self.recording = Some(done);
+                }
+                Err(e) => self.controls.message = Some(e),
+            },
+            None => match Recorder::start(&stamped("gif"), self.options.record_fps) {
+                Ok(r) => {
+                    self.controls.message = Some(format!("recording {}…", r.path().display()));
+                    self.recorder = Some(r);
+                }
+                Err(e) => self.controls.message = Some(e),
+            },
+        }
+        self.controls.recording = self.recorder.is_some();
     }
 
     fn style(&mut self) {
@@ -336,17 +528,21 @@ impl App {
         } else {
             self.egui_ctx.set_visuals(egui::Visuals::dark());
         }
-        self.scene_dirty = true;
+        for side in &mut self.sides {
+            side.scene_dirty = true;
+        }
     }
 
     fn frame(&mut self, event_loop: &ActiveEventLoop) {
-        if let Some(s) = self.sim.snapshots.take() {
-            self.controls.receive(&s);
-            if let Some(old) = self.latest.replace(s) {
-                // its memory goes back to the simulation for the next one
-                let _ = self.sim.spent.try_publish(old);
+        for (k, side) in self.sides.iter_mut().enumerate() {
+            if let Some(s) = side.sim.snapshots.take() {
+                self.controls.receive(k, &s);
+                if let Some(old) = side.latest.replace(s) {
+                    // its memory goes back to the simulation for the next one
+                    let _ = side.sim.spent.try_publish(old);
+                }
+                side.scene_dirty = true;
             }
-            self.scene_dirty = true;
         }
         if self.frames == 2 {
             for (field, value) in self.options.live.clone() {
@@ -354,14 +550,12 @@ impl App {
             }
         }
         self.style();
-        if self.scene_dirty {
-            self.rebuild_scene();
-        }
+        self.rebuild_scenes();
         let Some(gfx) = self.gfx.as_mut() else { return };
         let raw = gfx.state.take_egui_input(&gfx.window);
-        let latest = self.latest.as_ref();
+        let latest: Vec<Option<&Snapshot>> = self.sides.iter().map(|s| s.latest.as_ref()).collect();
         let controls = &mut self.controls;
-        let mut disk_area = self.disk_area;
+        let mut areas: Vec<egui::Rect> = self.sides.iter().map(|s| s.area).collect();
         let mut view = self.view;
         let output = self.egui_ctx.run_ui(raw, |ui| {
             controls.shortcuts(ui.ctx());
@@ -373,13 +567,13 @@ impl App {
             egui::Panel::bottom("status")
                 .frame(clear_panel)
                 .show(ui, |ui| {
-                    controls.status_line(ui, latest);
+                    controls.status_line(ui, &latest);
                 });
             egui::Panel::right("plots")
                 .frame(clear_panel)
                 .resizable(true)
                 .default_size(380.0)
-                .show(ui, |ui| controls.plots(ui, latest));
+                .show(ui, |ui| controls.plots(ui, &latest));
             egui::Panel::left("controls")
                 .frame(clear_panel)
                 .resizable(true)
@@ -391,51 +585,19 @@ impl App {
                 .frame(egui::Frame::NONE)
                 .show(ui, |ui| {
                     let rect = ui.max_rect();
-                    disk_area = rect;
-                    let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
-                    let (w, h) = (rect.width() as f64, rect.height() as f64);
-                    if response.dragged() {
-                        let d = response.drag_delta();
-                        view.pan_pixels(d.x as f64, d.y as f64, w, h);
-                    }
-                    if response.hovered() {
-                        let scroll = ui.input(|i| i.smooth_scroll_delta.y);
-                        if scroll != 0.0
-                            && let Some(p) = response.hover_pos()
-                        {
-                            let q = [(p.x - rect.min.x) as f64, (p.y - rect.min.y) as f64];
-                            view.zoom_about((scroll as f64 / 200.0).exp(), q, w, h);
-                        }
-                    }
-                    if let Some(Snapshot {
-                        status: Status::Failed(message),
-                        ..
-                    }) = latest
-                    {
-                        egui::Frame::new()
-                            .fill(egui::Color32::from_rgb(150, 20, 20))
-                            .inner_margin(12.0)
-                            .show(ui, |ui| {
-                                ui.label(
-                                    egui::RichText::new(format!(
-                                        "The simulation stopped: {message}\nChange the parameters and press Reset (R)."
-                                    ))
-                                    .color(egui::Color32::WHITE)
-                                    .strong(),
-                                );
-                            });
-                    }
-                    if latest.is_none() {
-                        ui.label("building and equilibrating the gas…");
-                    }
+                    gas_views(ui, rect, &latest, controls, &mut areas, &mut view);
                 });
         });
-        self.disk_area = disk_area;
+        for (side, area) in self.sides.iter_mut().zip(&areas) {
+            side.area = *area;
+        }
         self.view = view;
         gfx.state
             .handle_platform_output(&gfx.window, output.platform_output.clone());
-        for c in self.controls.outbox.drain(..) {
-            let _ = self.sim.commands.send(c);
+        for (k, c) in self.controls.outbox.drain(..) {
+            if let Some(side) = self.sides.get(k) {
+                let _ = side.sim.commands.send(c);
+            }
         }
         let requests = std::mem::take(&mut self.controls.requests);
         if requests.reset_view {
@@ -459,16 +621,28 @@ impl App {
                 gfx.egui.update_texture(&gfx.device, &gfx.queue, *id, delta);
             }
         }
-        let area = [
-            (self.disk_area.min.x * ppp).round().max(0.0) as u32,
-            (self.disk_area.min.y * ppp).round().max(0.0) as u32,
-            (self.disk_area.width() * ppp).round().max(1.0) as u32,
-            (self.disk_area.height() * ppp).round().max(1.0) as u32,
-        ];
+        let pixels = |r: egui::Rect| {
+            [
+                (r.min.x * ppp).round().max(0.0) as u32,
+                (r.min.y * ppp).round().max(0.0) as u32,
+                (r.width() * ppp).round().max(1.0) as u32,
+                (r.height() * ppp).round().max(1.0) as u32,
+            ]
+        };
         let target = [gfx.config.width, gfx.config.height];
-        if let Some(scene) = &self.scene {
-            gfx.disks
-                .prepare_in(&gfx.device, &gfx.queue, scene, &self.view, area, target);
+        let mut drawn = [false; 2];
+        for (k, side) in self.sides.iter().enumerate() {
+            if let Some(scene) = &side.scene {
+                gfx.disks[k].prepare_in(
+                    &gfx.device,
+                    &gfx.queue,
+                    scene,
+                    &self.view,
+                    pixels(side.area),
+                    target,
+                );
+                drawn[k] = true;
+            }
         }
         let mut encoder = gfx
             .device
@@ -491,7 +665,7 @@ impl App {
             || (self.options.screenshot.is_some()
                 && self.options.frames.is_some_and(|n| self.frames + 1 >= n));
         // the panels' colour: they are drawn without a fill of their own
-        let clear = gfx.disks.encode_color(
+        let clear = gfx.disks[0].encode_color(
             self.egui_ctx
                 .global_style()
                 .visuals
@@ -501,7 +675,7 @@ impl App {
         let draw = |encoder: &mut wgpu::CommandEncoder,
                     view: &wgpu::TextureView,
                     gfx: &Graphics,
-                    scene: bool| {
+                    with_egui: bool| {
             {
                 let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                     label: Some("disks"),
@@ -516,9 +690,12 @@ impl App {
                     })],
                     ..Default::default()
                 });
-                if scene {
-                    gfx.disks.draw(&mut pass);
+                for (disks, _) in gfx.disks.iter().zip(drawn).filter(|(_, d)| *d) {
+                    disks.draw(&mut pass);
                 }
+            }
+            if !with_egui {
+                return;
             }
             let mut pass = encoder
                 .begin_render_pass(&wgpu::RenderPassDescriptor {
@@ -537,16 +714,15 @@ impl App {
                 .forget_lifetime();
             gfx.egui.render(&mut pass, &jobs, &screen);
         };
-        let has_scene = self.scene.is_some();
         if let Some(f) = &frame {
             let view = f
                 .texture
                 .create_view(&wgpu::TextureViewDescriptor::default());
-            draw(&mut encoder, &view, gfx, has_scene);
+            draw(&mut encoder, &view, gfx, true);
         }
-        let shot = want_shot.then(|| {
-            let texture = gfx.device.create_texture(&wgpu::TextureDescriptor {
-                label: Some("screenshot"),
+        let offscreen = |label: &str| {
+            gfx.device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
                 size: wgpu::Extent3d {
                     width: gfx.config.width,
                     height: gfx.config.height,
@@ -558,14 +734,36 @@ impl App {
                 format: gfx.config.format,
                 usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
                 view_formats: &[],
-            });
-            let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
-            draw(&mut encoder, &view, gfx, has_scene);
-            texture
-        });
+            })
+        };
         let mut pending_shot = None;
-        if let Some(texture) = &shot {
-            pending_shot = Some(Readback::record(&gfx.device, &mut encoder, texture));
+        if want_shot {
+            let texture = offscreen("screenshot");
+            let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+            draw(&mut encoder, &view, gfx, true);
+            pending_shot = Some(Readback::record(&gfx.device, &mut encoder, &texture));
+        }
+        // a recorded frame: the gas view alone, the sides' union
+        let mut pending_frame = None;
+        if let Some(recorder) = &self.recorder
+            && recorder.due()
+            && drawn[..self.sides.len()].iter().all(|&d| d)
+        {
+            let texture = offscreen("recording");
+            let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+            draw(&mut encoder, &view, gfx, false);
+            let union = gfx
+                .disks
+                .iter()
+                .zip(drawn)
+                .filter(|(_, d)| *d)
+                .filter_map(|(disks, _)| disks.drawn_rect())
+                .reduce(|[ax, ay, aw, ah], [bx, by, bw, bh]| {
+                    let (x0, y0) = (ax.min(bx), ay.min(by));
+                    let (x1, y1) = ((ax + aw).max(bx + bw), (ay + ah).max(by + bh));
+                    [x0, y0, x1 - x0, y1 - y0]
+                });
+            pending_frame = union.map(|u| (Readback::record(&gfx.device, &mut encoder, &texture), u));
         }
         gfx.queue
             .submit(extra.into_iter().chain(std::iter::once(encoder.finish())));
@@ -593,9 +791,31 @@ impl App {
             }
         }
 
+        if let Some((readback, [x, y, w, h])) = pending_frame
+            && let Some(recorder) = self.recorder.as_mut()
+        {
+            match readback.finish(&gfx.device) {
+                Ok(img) => {
+                    let (w, h) = (w.min(img.width().saturating_sub(x)), h.min(img.height().saturating_sub(y)));
+                    if w > 0 && h > 0 {
+                        recorder.push(image::imageops::crop_imm(&img, x, y, w, h).to_image());
+                    }
+                }
+                Err(e) => self.controls.message = Some(format!("recording: {e}")),
+            }
+        }
+
+        // ---- requests that change the sides or the recording ----
+        if let Some(on) = requests.compare {
+            self.set_compare(on);
+        }
+        if requests.toggle_recording {
+            self.toggle_recording();
+        }
+
         // ---- bookkeeping ----
         // scripted runs count frames from the first state shown
-        if self.options.frames.is_some() && self.latest.is_none() {
+        if self.options.frames.is_some() && self.sides.iter().any(|s| s.latest.is_none()) {
             return;
         }
         self.frames += 1;
@@ -619,11 +839,113 @@ impl App {
 fn requests_path(options: &WindowOptions, by_user: bool) -> PathBuf {
     match (&options.screenshot, by_user) {
         (Some(p), false) => p.clone(),
-        _ => {
-            let stamp = std::time::SystemTime::now()
-                .duration_since(std::time::UNIX_EPOCH)
-                .map_or(0, |d| d.as_secs());
-            PathBuf::from(format!("granular-gas-{stamp}.png"))
+        _ => stamped("png"),
+    }
+}
+
+/// `granular-gas-<seconds since 1970>.<extension>` in the working folder.
+fn stamped(extension: &str) -> PathBuf {
+    let stamp = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    PathBuf::from(format!("granular-gas-{stamp}.{extension}"))
+}
+
+/// The gas views in `rect`: one, or two side by side of the same size
+/// (the compare view), each under a caption naming its side; zoom and pan
+/// act on both alike. Writes each side's drawing area into `areas`.
+fn gas_views(
+    ui: &mut egui::Ui,
+    rect: egui::Rect,
+    latest: &[Option<&Snapshot>],
+    controls: &Controls,
+    areas: &mut [egui::Rect],
+    view: &mut View,
+) {
+    let n = areas.len().max(1);
+    let gap = if n > 1 { 8.0 } else { 0.0 };
+    let width = (rect.width() - gap * (n - 1) as f32) / n as f32;
+    let caption = if n > 1 { 36.0 } else { 0.0 };
+    for (k, area) in areas.iter_mut().enumerate() {
+        let x = rect.min.x + k as f32 * (width + gap);
+        *area = if n > 1 {
+            // a square under its caption, the pair centred in height
+            let side = width.min(rect.height() - caption).max(1.0);
+            let y = rect.min.y + 0.5 * (rect.height() - caption - side).max(0.0) + caption;
+            egui::Rect::from_min_size(egui::pos2(x, y), egui::vec2(width, side))
+        } else {
+            egui::Rect::from_min_max(egui::pos2(x, rect.min.y), egui::pos2(x + width, rect.max.y))
+        };
+    }
+    let response = ui.allocate_rect(rect, egui::Sense::click_and_drag());
+    let under = response
+        .hover_pos()
+        .and_then(|p| areas.iter().find(|a| a.contains(p)))
+        .unwrap_or(&areas[0]);
+    let (w, h) = (under.width() as f64, under.height() as f64);
+    if response.dragged() {
+        let d = response.drag_delta();
+        view.pan_pixels(d.x as f64, d.y as f64, w, h);
+    }
+    if response.hovered() {
+        let scroll = ui.input(|i| i.smooth_scroll_delta.y);
+        if scroll != 0.0
+            && let Some(p) = response.hover_pos()
+        {
+            let q = [(p.x - under.min.x) as f64, (p.y - under.min.y) as f64];
+            view.zoom_about((scroll as f64 / 200.0).exp(), q, w, h);
+        }
+    }
+    for (k, area) in areas.iter().enumerate() {
+        let snap = latest.get(k).copied().flatten();
+        if n > 1 {
+            let name = controls
+                .sides
+                .get(k)
+                .and_then(|c| c.preset.clone())
+                .unwrap_or_default();
+            let text = match snap {
+                Some(s) => {
+                    let crystal = s
+                        .crystalline_fraction
+                        .map(|f| format!(" · crystalline {:.1}%", 100.0 * f))
+                        .unwrap_or_default();
+                    format!(
+                        "{}: {name}\nδ = {}, r = {}{crystal}",
+                        SIDE_NAMES[k], s.params.delta, s.params.r
+                    )
+                }
+                None => format!("{}: {name}\nstarting", SIDE_NAMES[k]),
+            };
+            ui.painter().text(
+                egui::pos2(area.min.x + 4.0, area.min.y - caption + 2.0),
+                egui::Align2::LEFT_TOP,
+                text,
+                egui::FontId::proportional(13.0),
+                ui.visuals().strong_text_color(),
+            );
+        }
+        let mut child = ui.new_child(egui::UiBuilder::new().max_rect(area.shrink(6.0)));
+        if let Some(Snapshot {
+            status: Status::Failed(message),
+            ..
+        }) = snap
+        {
+            egui::Frame::new()
+                .fill(egui::Color32::from_rgb(150, 20, 20))
+                .inner_margin(12.0)
+                .show(&mut child, |ui| {
+                    ui.label(
+                        egui::RichText::new(format!(
+                            "The simulation stopped: {message}\nChange the parameters and press Reset (R)."
+                        ))
+                        .color(egui::Color32::WHITE)
+                        .strong(),
+                    );
+                });
+        }
+        if snap.is_none() {
+            child.label("building and equilibrating the gas…");
         }
     }
 }

@@ -9,6 +9,7 @@ use super::snapshot::ColorArg;
 use super::{Failure, SimArgs};
 use crate::app::window::{WindowError, WindowOptions, run_window};
 use crate::experiment::files;
+use crate::physics::Preset;
 use crate::physics::live::{LiveField, LiveParameter};
 use crate::picture::{self, ColorMode};
 use crate::render::Gpu;
@@ -40,6 +41,15 @@ pub struct GuiArgs {
     /// Start in fullscreen
     #[arg(long)]
     fullscreen: bool,
+    /// Compare view: run this preset beside the first scene, each on its own thread (`same` for the first scene under the other driving: δ = 0 against δ = 1)
+    #[arg(long, value_name = "PRESET")]
+    compare: Option<String>,
+    /// Record the gas view as an animated GIF, written when the window closes (FILE.gif.part until then)
+    #[arg(long, value_name = "FILE.gif")]
+    record: Option<PathBuf>,
+    /// Frames per second of wall time the recording keeps, 0.1 to 50
+    #[arg(long, value_name = "FPS", default_value_t = 10.0)]
+    record_fps: f64,
 }
 
 /// File the no-display fallback writes.
@@ -108,6 +118,34 @@ pub fn gui(a: &GuiArgs) -> Result<(), Failure> {
         ));
     }
     let live = parse_live(&a.live)?;
+    let compare = match a.compare.as_deref() {
+        None => None,
+        Some("same") => Some((crate::app::ui::contrast(&params), None)),
+        Some(name) => {
+            let preset = Preset::find(name).ok_or_else(|| {
+                Failure::Input(format!(
+                    "--compare {name:?}: not a preset; the presets are {} (or `same`)",
+                    Preset::names().join(", ")
+                ))
+            })?;
+            Some((preset.params(), Some(preset.name.to_string())))
+        }
+    };
+    if let Some(p) = &a.record {
+        if p.extension().and_then(|e| e.to_str()) != Some("gif") {
+            return Err(Failure::Input(format!(
+                "--record {}: the recording is an animated GIF, name it FILE.gif",
+                p.display()
+            )));
+        }
+        files::check_writable(p)?;
+    }
+    if !(a.record_fps.is_finite() && (0.1..=50.0).contains(&a.record_fps)) {
+        return Err(Failure::Input(format!(
+            "--record-fps {}: allowed 0.1 to 50 frames per second",
+            a.record_fps
+        )));
+    }
     let color_mode: ColorMode = a.color.map_or(ColorMode::Uniform, Into::into);
     let options = WindowOptions {
         params: params.clone(),
@@ -119,6 +157,9 @@ pub fn gui(a: &GuiArgs) -> Result<(), Failure> {
         projector: a.projector,
         fullscreen: a.fullscreen,
         color_mode,
+        compare,
+        record: a.record.clone(),
+        record_fps: a.record_fps,
     };
     share_cores_with_the_simulation();
     match run_window(options) {

@@ -46,8 +46,8 @@ pub enum PaletteArg {
 pub struct SnapshotArgs {
     #[command(flatten)]
     sim: SimArgs,
-    /// The PNG file to write
-    #[arg(long, value_name = "FILE.png")]
+    /// The PNG file to write (with --all-frames: the folder, made if missing, for frame-00000.png, frame-00001.png, ...)
+    #[arg(long, value_name = "FILE.png|DIR")]
     out: PathBuf,
     /// Render this state instead of simulating: a CSV written by `run --dump`,
     /// or an extended-XYZ trajectory written by `run --trajectory`
@@ -56,6 +56,9 @@ pub struct SnapshotArgs {
     /// With --from FILE.xyz: the frame to render, from 0 [default: the last complete one]
     #[arg(long, value_name = "K", requires = "from")]
     frame: Option<usize>,
+    /// With --from FILE.xyz: render every complete frame, into the folder --out
+    #[arg(long, requires = "from", conflicts_with = "frame")]
+    all_frames: bool,
     /// Image side in pixels
     #[arg(long, value_name = "PIXELS", default_value_t = 1024)]
     size: u32,
@@ -76,6 +79,9 @@ pub fn snapshot(a: &SnapshotArgs) -> Result<(), Failure> {
             "image size (--size) = {} is outside the allowed range [16, {MAX_SIZE}] pixels",
             a.size
         )));
+    }
+    if a.all_frames {
+        return all_frames(a);
     }
     files::check_writable(&a.out)?;
     let (state, caption) = match &a.from {
@@ -123,10 +129,7 @@ pub fn snapshot(a: &SnapshotArgs) -> Result<(), Failure> {
     };
     let gpu = Gpu::headless().map_err(|e| Failure::Input(e.to_string()))?;
     eprintln!("rendering on {}", gpu.adapter);
-    let palette = match a.palette {
-        PaletteArg::Paper => Palette::PAPER,
-        PaletteArg::Projector => Palette::PROJECTOR,
-    };
+    let palette = a.palette.into();
     let img = picture::snapshot(&gpu, &state, a.color.into(), &palette, a.size, &caption)
         .map_err(|e| Failure::Input(e.to_string()))?;
     files::write_png(&a.out, &img.into())?;
@@ -136,6 +139,75 @@ pub fn snapshot(a: &SnapshotArgs) -> Result<(), Failure> {
         a.size,
         a.size,
         state.positions.len()
+    );
+    Ok(())
+}
+
+impl From<PaletteArg> for Palette {
+    fn from(p: PaletteArg) -> Self {
+        match p {
+            PaletteArg::Paper => Palette::PAPER,
+            PaletteArg::Projector => Palette::PROJECTOR,
+        }
+    }
+}
+
+/// `snapshot --from FILE.xyz --all-frames --out DIR`: every complete frame
+/// of the trajectory as `DIR/frame-KKKKK.png` (each file written whole),
+/// on one GPU device.
+fn all_frames(a: &SnapshotArgs) -> Result<(), Failure> {
+    let path = a.from.as_ref().expect("clap requires --from");
+    if a.sim != SimArgs::default() {
+        return Err(Failure::Input(
+            "--from renders a saved state: simulation flags cannot be given with it".into(),
+        ));
+    }
+    if !path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("xyz") || e.eq_ignore_ascii_case("extxyz"))
+    {
+        return Err(Failure::Input(format!(
+            "--all-frames renders the frames of an .xyz trajectory; {} is not one",
+            path.display()
+        )));
+    }
+    if !path.is_file() {
+        return Err(Failure::Input(format!(
+            "--from {}: no such file",
+            path.display()
+        )));
+    }
+    if a.out.exists() && !a.out.is_dir() {
+        return Err(Failure::Input(format!(
+            "--out {}: with --all-frames it names a folder, and this is a file",
+            a.out.display()
+        )));
+    }
+    std::fs::create_dir_all(&a.out)
+        .map_err(|e| Failure::Input(format!("--out {}: {e}", a.out.display())))?;
+    files::check_writable(&a.out.join("frame-00000.png"))?;
+    let gpu = Gpu::headless().map_err(|e| Failure::Input(e.to_string()))?;
+    eprintln!("rendering on {}", gpu.adapter);
+    let palette: Palette = a.palette.into();
+    let name = path
+        .file_name()
+        .map_or_else(String::new, |n| n.to_string_lossy().into_owned());
+    let count = crate::experiment::trajectory::each_frame(path, |k, count, state| {
+        let caption = format!(
+            "{name}, frame {k} of {count}: N = {}, t = {:.4} s",
+            state.positions.len(),
+            state.time
+        );
+        let img = picture::snapshot(&gpu, &state, a.color.into(), &palette, a.size, &caption)
+            .map_err(|e| Failure::Input(e.to_string()))?;
+        files::write_png(&a.out.join(format!("frame-{k:05}.png")), &img.into())?;
+        Ok::<(), Failure>(())
+    })?;
+    eprintln!(
+        "wrote {count} frames to {} ({} × {} pixels each)",
+        a.out.display(),
+        a.size,
+        a.size
     );
     Ok(())
 }

@@ -239,6 +239,47 @@ pub fn read_frame(path: &Path, k: Option<usize>) -> Result<GasState, FileError> 
             ),
         ));
     }
+    parse_frame(path, &text, &frames, index)
+}
+
+/// Every complete frame of an extended-XYZ file written by
+/// [`TrajectoryWriter`], in order: `each(k, count, state)` for frame `k`
+/// of `count`. The file is read once; an error of `each` stops the walk.
+pub fn each_frame<E: From<FileError>>(
+    path: &Path,
+    mut each: impl FnMut(usize, usize, GasState) -> Result<(), E>,
+) -> Result<usize, E> {
+    let text = std::fs::read_to_string(path).map_err(|source| FileError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let frames = scan(&text);
+    if frames.is_empty() {
+        return Err(FileError::Format {
+            path: path.to_path_buf(),
+            line: 1,
+            reason: "no complete extended-XYZ frame".into(),
+        }
+        .into());
+    }
+    for k in 0..frames.len() {
+        each(k, frames.len(), parse_frame(path, &text, &frames, k)?)?;
+    }
+    Ok(frames.len())
+}
+
+/// Frame `index` of `text` (whose complete frames `scan` found).
+fn parse_frame(
+    path: &Path,
+    text: &str,
+    frames: &[Located],
+    index: usize,
+) -> Result<GasState, FileError> {
+    let bad = |line: usize, reason: String| FileError::Format {
+        path: path.to_path_buf(),
+        line,
+        reason,
+    };
     let start = if index == 0 { 0 } else { frames[index - 1].end };
     let body = &text[start..frames[index].end];
     let first_line = text[..start].lines().count() + 1;

@@ -223,6 +223,13 @@ impl DiskRenderer {
         });
     }
 
+    /// The pixels the last [`DiskRenderer::prepare_in`] draws into
+    /// (`[x, y, width, height]`, origin top left): the box within its
+    /// viewport; `None` if the box is out of view.
+    pub fn drawn_rect(&self) -> Option<[u32; 4]> {
+        self.scissor
+    }
+
     /// Records the draw into `pass` (whose target has the size given to
     /// [`DiskRenderer::prepare`]).
     pub fn draw(&self, pass: &mut wgpu::RenderPass<'_>) {
