@@ -8,9 +8,10 @@
 #     the software adapter (Debian: libegl1 libegl-mesa0 libgl1-mesa-dri);
 #   - Xvfb: the window test runs the real app under a virtual X server
 #     (Debian: xvfb);
-#   - Python 3 with ASE: a trajectory test reads our extended XYZ with a
-#     reader we did not write. ASE goes into the project-local
-#     target/python (pip install --target), never into the system's Python.
+#   - Python 3 with ASE and Pillow: a trajectory test reads our extended
+#     XYZ, and the compare-view test our GIF recording, with readers we did
+#     not write. They go into the project-local target/python (pip install
+#     --target), never into the system's Python.
 #
 # What is already there is left alone, so a second run installs nothing.
 # What is missing is installed with apt-get (as root, or through sudo
@@ -55,17 +56,17 @@ if [ ${#need[@]} -gt 0 ]; then
   fi
 fi
 
-# --- ASE, project-local ------------------------------------------------------
+# --- ASE and Pillow, project-local -------------------------------------------
 export PYTHONPATH="$python_dir${PYTHONPATH:+:$PYTHONPATH}"
-if ! python3 -c "import ase" 2>/dev/null; then
-  say "installing ASE into $python_dir"
+if ! python3 -c "import ase, PIL" 2>/dev/null; then
+  say "installing ASE and Pillow into $python_dir"
   if ! python3 -m pip install -q --disable-pip-version-check --no-warn-conflicts \
-       --root-user-action=ignore --target "$python_dir" ase; then
-    say "pip could not install ASE (no network?)"
-    say "install it and run this again: python3 -m pip install --target $python_dir ase"
+       --root-user-action=ignore --target "$python_dir" ase pillow; then
+    say "pip could not install ASE and Pillow (no network?)"
+    say "install them and run this again: python3 -m pip install --target $python_dir ase pillow"
     exit 1
   fi
-  python3 -c "import ase" || { say "ASE installed into $python_dir but does not import"; exit 1; }
+  python3 -c "import ase, PIL" || { say "ASE or Pillow installed into $python_dir but does not import"; exit 1; }
 fi
 
 # --- the tests ---------------------------------------------------------------

@@ -150,7 +150,10 @@ fn encode(rx: Receiver<RgbaImage>, out: BufWriter<File>, delay: u16) -> Result<u
     let Ok(first) = rx.recv() else {
         return Ok(0);
     };
-    let (w, h) = (first.width().min(u16::MAX as u32), first.height().min(u16::MAX as u32));
+    let (w, h) = (
+        first.width().min(u16::MAX as u32),
+        first.height().min(u16::MAX as u32),
+    );
     let mut encoder = gif::Encoder::new(out, w as u16, h as u16, &[]).map_err(fail)?;
     encoder.set_repeat(gif::Repeat::Infinite).map_err(fail)?;
     let mut count = 0;

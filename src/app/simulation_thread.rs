@@ -586,7 +586,12 @@ impl Worker {
             if self.measure_clusters {
                 let f = crystalline_fraction(q6);
                 self.crystalline = Some(f);
-                if self.clusters.points.last().is_none_or(|p| p[0] < s.gas.time) {
+                if self
+                    .clusters
+                    .points
+                    .last()
+                    .is_none_or(|p| p[0] < s.gas.time)
+                {
                     self.clusters.push([s.gas.time, f]);
                 }
             }
@@ -853,6 +858,70 @@ mod tests {
         };
         assert_eq!(d.kick_std, expected.kick_std());
         assert!(!w.apply(Command::Quit));
+    }
+
+    #[test]
+    fn the_cluster_measure_is_taken_only_while_asked_for_and_is_near_zero_in_a_dilute_gas() {
+        let mut w = Worker::new(Params { n: 400, ..small() });
+        w.reset();
+        let s = w.snapshot().unwrap();
+        assert_eq!(s.crystalline_fraction, None);
+        assert!(s.clusters.is_empty());
+        w.apply(Command::SetClusterMeasure(true));
+        let mut times = Vec::new();
+        for _ in 0..5 {
+            w.run_for(Duration::from_millis(2), Duration::from_millis(2));
+            let s = w.snapshot().unwrap();
+            // the same disks measured by the stand-alone function
+            let q6 = crate::analysis::structure::local_hexatic_order(
+                &s.gas.positions,
+                s.gas.side,
+                s.gas.diameter(),
+            );
+            assert_eq!(s.crystalline_fraction, Some(crystalline_fraction(&q6)));
+            times.push(s.gas.time);
+            assert_eq!(s.clusters.last().map(|p| p[0]), Some(s.gas.time));
+        }
+        // ν = 0.34 just after switch-on is a liquid: hardly a disk with
+        // six well-placed neighbours
+        let s = w.snapshot().unwrap();
+        let f = s.crystalline_fraction.unwrap();
+        assert!((0.0..0.05).contains(&f), "crystalline fraction {f}");
+        assert!(
+            s.clusters.windows(2).all(|p| p[0][0] < p[1][0]),
+            "one point per moment"
+        );
+        w.apply(Command::Reset(Box::new(small())));
+        assert!(
+            w.snapshot().unwrap().clusters.len() <= 1,
+            "a reset starts the series again"
+        );
+        w.apply(Command::SetClusterMeasure(false));
+        assert_eq!(w.snapshot().unwrap().crystalline_fraction, None);
+    }
+
+    #[test]
+    fn a_side_held_by_the_pace_does_not_run_past_its_limit() {
+        let pace = Pace::new(2);
+        assert_eq!(pace.slowest_other(0), f64::INFINITY, "no other side yet");
+        pace.set(1, 5.0);
+        assert_eq!(pace.slowest_other(0), 5.0);
+        assert_eq!(pace.slowest_other(1), f64::INFINITY);
+        let mut w = Worker::new(small());
+        w.reset();
+        let t0 = w.simulation().unwrap().time();
+        w.limit = t0 + 0.5 * w.slice();
+        for _ in 0..20 {
+            w.run_for(Duration::from_millis(5), Duration::from_millis(5));
+        }
+        let t = w.simulation().unwrap().time();
+        assert!(t <= w.limit, "{t} past {}", w.limit);
+        assert!(t > t0, "it ran up to the limit");
+        assert!(w.is_held());
+        w.limit = f64::INFINITY;
+        assert!(!w.is_held());
+        w.run_for(Duration::from_millis(5), Duration::from_millis(5));
+        assert!(w.simulation().unwrap().time() > t);
     }
 
     #[test]

@@ -95,7 +95,7 @@ const PLOT_WINDOWS: [(Option<f64>, &str); 4] = [
 ];
 
 /// Speed choices: simulated seconds per wall second.
-const SPEEDS: [(Option<f64>, &str); 6] = [
+pub const SPEEDS: [(Option<f64>, &str); 6] = [
     (None, "as fast as possible"),
     (Some(0.1), "0.1 × real time"),
     (Some(0.3), "0.3 × real time"),
@@ -176,7 +176,7 @@ impl Controls {
     }
 
     /// Queues `command` for every side.
-    fn to_all(&mut self, command: Command) {
+    fn send_to_all(&mut self, command: Command) {
         for k in 0..self.sides.len() {
             self.outbox.push((k, command.clone()));
         }
@@ -262,12 +262,25 @@ impl Controls {
 
     fn toggle_pause(&mut self) {
         self.paused = !self.paused;
-        self.to_all(Command::SetPaused(self.paused));
+        self.send_to_all(Command::SetPaused(self.paused));
     }
 
     fn step(&mut self) {
-        self.to_all(Command::Step);
+        self.send_to_all(Command::Step);
         self.paused = true;
+    }
+
+    /// Chooses the speed `x` (simulated seconds per wall second, one of
+    /// [`SPEEDS`]) and queues it for every side; `false` if `x` is not one.
+    pub fn set_speed(&mut self, x: f64) -> bool {
+        match SPEEDS.iter().position(|(v, _)| *v == Some(x)) {
+            Some(k) => {
+                self.speed = k;
+                self.send_to_all(Command::SetSpeed(Some(x)));
+                true
+            }
+            None => false,
+        }
     }
 
     /// The speed chosen: simulated seconds per wall second, or `None` for
@@ -448,7 +461,7 @@ impl Controls {
                 "Simulated seconds per second of your time, or as fast as the computer can",
             );
         if self.speed != before {
-            self.to_all(Command::SetSpeed(SPEEDS[self.speed].0));
+            self.send_to_all(Command::SetSpeed(SPEEDS[self.speed].0));
         }
         let before = self.color_mode;
         ui.horizontal(|ui| {
@@ -463,7 +476,7 @@ impl Controls {
                 .on_hover_text("Colour by hexatic order: yellow inside crystals, dark in the gas");
         });
         if self.color_mode != before {
-            self.to_all(Command::SetColorMode(self.color_mode));
+            self.send_to_all(Command::SetColorMode(self.color_mode));
         }
         match self.color_mode {
             ColorMode::Uniform => {}
@@ -495,7 +508,11 @@ impl Controls {
             {
                 self.requests.reset_view = true;
             }
-            let record = if self.recording { "Stop recording" } else { "Record" };
+            let record = if self.recording {
+                "Stop recording"
+            } else {
+                "Record"
+            };
             if ui
                 .button(record)
                 .on_hover_text("Record the gas as an animated GIF in the working folder (G)")
@@ -536,7 +553,7 @@ impl Controls {
                 .on_hover_text("Plot the crystalline fraction (the share of disks with local hexatic order q6 ≥ 0.7) against time; measured only while shown")
                 .changed()
             {
-                self.to_all(Command::SetClusterMeasure(self.show_clusters));
+                self.send_to_all(Command::SetClusterMeasure(self.show_clusters));
             }
         });
         if snaps.iter().all(Option::is_none) {
@@ -587,7 +604,11 @@ impl Controls {
                     .filter(|t| t.is_finite() && *t > 0.0)
             })
             .collect();
-        let ratio = compare && t_mf.iter().zip(snaps).all(|(t, s)| t.is_some() || s.is_none());
+        let ratio = compare
+            && t_mf
+                .iter()
+                .zip(snaps)
+                .all(|(t, s)| t.is_some() || s.is_none());
         if ratio {
             ui.label(RichText::new("Temperature over mean field, T / T_mf").strong())
                 .on_hover_text("Each side's measured T over its mean-field steady state T_mf (Eq. 4), with the mean-field solution of Eq. 3 from the last change (dashed); 1 is the mean-field prediction");
@@ -601,7 +622,11 @@ impl Controls {
                 .height(height)
                 .legend(legend().position(egui_plot::Corner::LeftBottom))
                 .x_axis_label("t (s)")
-                .y_axis_label(if ratio { "T / T_mf" } else { "T = E / (N m v_r²)" })
+                .y_axis_label(if ratio {
+                    "T / T_mf"
+                } else {
+                    "T = E / (N m v_r²)"
+                })
                 .allow_scroll(false)
                 .include_y(0.0),
             from,
@@ -619,7 +644,11 @@ impl Controls {
                         Color32::from_rgb(200, 30, 30),
                     )
                 };
-                let scale = if ratio { t_mf[k].map_or(1.0, |t| 1.0 / t) } else { 1.0 };
+                let scale = if ratio {
+                    t_mf[k].map_or(1.0, |t| 1.0 / t)
+                } else {
+                    1.0
+                };
                 let mut history = recent(&s.history);
                 for p in &mut history {
                     p[1] *= scale;
@@ -640,7 +669,11 @@ impl Controls {
                     .map(|(&t, &y)| [t, y * scale])
                     .collect();
                 // (unnamed beside each other: the legend keeps to the data)
-                let ode_name = if compare { String::new() } else { "Eq. 3 from last change".into() };
+                let ode_name = if compare {
+                    String::new()
+                } else {
+                    "Eq. 3 from last change".into()
+                };
                 plot.line(
                     Line::new(ode_name, ode_points)
                         .color(theory)
@@ -708,7 +741,11 @@ impl Controls {
                     } else {
                         (SIDE_COLORS[0], Color32::from_rgb(220, 120, 0))
                     };
-                    plot.points(Points::new(name("f(v_x)", k), data).radius(2.0).color(points));
+                    plot.points(
+                        Points::new(name("f(v_x)", k), data)
+                            .radius(2.0)
+                            .color(points),
+                    );
                     let fit_label = d
                         .fit
                         .map(|f| format!("fit α = {:.2}", f.alpha))
@@ -725,7 +762,11 @@ impl Controls {
                     }
                     fits.push(format!(
                         "{}{fit_label} from {} samples",
-                        if compare { format!("{}: ", SIDE_NAMES[k]) } else { String::new() },
+                        if compare {
+                            format!("{}: ", SIDE_NAMES[k])
+                        } else {
+                            String::new()
+                        },
                         d.samples
                     ));
                 }

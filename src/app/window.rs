@@ -53,6 +53,9 @@ pub struct WindowOptions {
     pub record: Option<PathBuf>,
     /// Frames per second of wall time recorded.
     pub record_fps: f64,
+    /// Simulated seconds per wall second (one of the speed choices);
+    /// `None`: as fast as possible.
+    pub speed: Option<f64>,
 }
 
 /// What a window session showed of one side, for scripts.
@@ -158,7 +161,13 @@ struct Side {
 
 impl Side {
     /// Starts the simulation thread of `params` as side `k` of `pace`.
-    fn spawn(params: Params, color_mode: ColorMode, clusters: bool, pace: &Arc<Pace>, k: usize) -> Side {
+    fn spawn(
+        params: Params,
+        color_mode: ColorMode,
+        clusters: bool,
+        pace: &Arc<Pace>,
+        k: usize,
+    ) -> Side {
         let sim = spawn_paced(params, Some((Arc::clone(pace), k)));
         if color_mode != ColorMode::Uniform {
             let _ = sim.commands.send(Command::SetColorMode(color_mode));
@@ -244,10 +253,15 @@ pub fn run_window(options: WindowOptions) -> Result<WindowReport, WindowError> {
         ));
     }
     let recorder = match &options.record {
-        Some(path) => Some(Recorder::start(path, options.record_fps).map_err(WindowError::Recording)?),
+        Some(path) => {
+            Some(Recorder::start(path, options.record_fps).map_err(WindowError::Recording)?)
+        }
         None => None,
     };
     controls.recording = recorder.is_some();
+    if let Some(x) = options.speed {
+        controls.set_speed(x);
+    }
     let egui_ctx = egui::Context::default();
     install_fonts(&egui_ctx);
     let mut app = App {
@@ -286,7 +300,11 @@ pub fn run_window(options: WindowOptions) -> Result<WindowReport, WindowError> {
     }
     if let Some(r) = app.recorder.take() {
         let done = r.finish().map_err(WindowError::Recording)?;
-        eprintln!("recording saved: {} ({} frames)", done.path.display(), done.frames);
+        eprintln!(
+            "recording saved: {} ({} frames)",
+            done.path.display(),
+            done.frames
+        );
         app.recording = Some(done);
     }
     let latest = app.sides[0].latest.as_ref();
@@ -475,7 +493,10 @@ impl App {
                 &self.pace,
                 1,
             );
-            let _ = side.sim.commands.send(Command::SetSpeed(self.controls.speed_setting()));
+            let _ = side
+                .sim
+                .commands
+                .send(Command::SetSpeed(self.controls.speed_setting()));
             if self.controls.paused {
                 let _ = side.sim.commands.send(Command::SetPaused(true));
             }
@@ -563,7 +584,8 @@ impl App {
             // software rasteriser egui's fragment shader costs about 70 ns a
             // pixel, and the panels' fills were half the frame
             // (docs/performance.md).
-            let clear_panel = egui::Frame::side_top_panel(ui.style()).fill(egui::Color32::TRANSPARENT);
+            let clear_panel =
+                egui::Frame::side_top_panel(ui.style()).fill(egui::Color32::TRANSPARENT);
             egui::Panel::bottom("status")
                 .frame(clear_panel)
                 .show(ui, |ui| {
@@ -763,7 +785,8 @@ impl App {
                     let (x1, y1) = ((ax + aw).max(bx + bw), (ay + ah).max(by + bh));
                     [x0, y0, x1 - x0, y1 - y0]
                 });
-            pending_frame = union.map(|u| (Readback::record(&gfx.device, &mut encoder, &texture), u));
+            pending_frame =
+                union.map(|u| (Readback::record(&gfx.device, &mut encoder, &texture), u));
         }
         gfx.queue
             .submit(extra.into_iter().chain(std::iter::once(encoder.finish())));
@@ -796,7 +819,10 @@ impl App {
         {
             match readback.finish(&gfx.device) {
                 Ok(img) => {
-                    let (w, h) = (w.min(img.width().saturating_sub(x)), h.min(img.height().saturating_sub(y)));
+                    let (w, h) = (
+                        w.min(img.width().saturating_sub(x)),
+                        h.min(img.height().saturating_sub(y)),
+                    );
                     if w > 0 && h > 0 {
                         recorder.push(image::imageops::crop_imm(&img, x, y, w, h).to_image());
                     }

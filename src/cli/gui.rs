@@ -47,6 +47,9 @@ pub struct GuiArgs {
     /// Record the gas view as an animated GIF, written when the window closes (FILE.gif.part until then)
     #[arg(long, value_name = "FILE.gif")]
     record: Option<PathBuf>,
+    /// Simulated seconds per wall second: 0.1, 0.3, 1, 3 or 10 [default: as fast as possible]
+    #[arg(long, value_name = "X")]
+    speed: Option<f64>,
     /// Frames per second of wall time the recording keeps, 0.1 to 50
     #[arg(long, value_name = "FPS", default_value_t = 10.0)]
     record_fps: f64,
@@ -140,6 +143,13 @@ pub fn gui(a: &GuiArgs) -> Result<(), Failure> {
         }
         files::check_writable(p)?;
     }
+    if let Some(x) = a.speed
+        && !crate::app::ui::SPEEDS.iter().any(|(v, _)| *v == Some(x))
+    {
+        return Err(Failure::Input(format!(
+            "--speed {x}: simulated seconds per wall second, one of 0.1, 0.3, 1, 3 and 10 (leave it out for as fast as possible)"
+        )));
+    }
     if !(a.record_fps.is_finite() && (0.1..=50.0).contains(&a.record_fps)) {
         return Err(Failure::Input(format!(
             "--record-fps {}: allowed 0.1 to 50 frames per second",
@@ -160,6 +170,7 @@ pub fn gui(a: &GuiArgs) -> Result<(), Failure> {
         compare,
         record: a.record.clone(),
         record_fps: a.record_fps,
+        speed: a.speed,
     };
     share_cores_with_the_simulation();
     match run_window(options) {
