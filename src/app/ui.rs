@@ -592,6 +592,7 @@ impl Controls {
         fn x_bounds<'a>(plot: Plot<'a>, from: Option<f64>, now: f64) -> Plot<'a> {
             plot.include_x(from.map_or(0.0, |t0| t0.max(0.0)))
                 .include_x(now)
+                .x_grid_spacer(time_marks)
         }
 
         // Beside each other, each side's T is shown over its own T_mf
@@ -846,6 +847,37 @@ impl Controls {
     }
 }
 
+/// Grid marks of a time axis: a labelled tick every 1, 2 or 5 × 10^k
+/// seconds, about five across the plot at every zoom, and four unlabelled
+/// lines between them.
+pub fn time_marks(input: egui_plot::GridInput) -> Vec<egui_plot::GridMark> {
+    let (lo, hi) = input.bounds;
+    let span = hi - lo;
+    if !(span.is_finite() && span > 0.0) {
+        return Vec::new();
+    }
+    let raw = span / 5.0;
+    let magnitude = 10f64.powf(raw.log10().floor());
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .iter()
+        .map(|m| m * magnitude)
+        .find(|s| *s >= raw)
+        .unwrap_or(10.0 * magnitude);
+    let minor = step / 5.0;
+    let first = (lo / minor).ceil() as i64;
+    let last = (hi / minor).floor() as i64;
+    (first..=last)
+        .map(|k| {
+            let value = k as f64 * minor;
+            let major = k.rem_euclid(5) == 0;
+            egui_plot::GridMark {
+                value,
+                step_size: if major { step } else { minor },
+            }
+        })
+        .collect()
+}
+
 /// `points` (sorted by x) cut down to the first point, then the smallest
 /// and the largest y of each of `columns` equal stretches of x (in x
 /// order), then the last point: a line through them looks the same at one
@@ -920,7 +952,46 @@ fn color_bar(ui: &mut egui::Ui, lo: &str, title: &str, hi: &str) {
 
 #[cfg(test)]
 mod tests {
-    use super::decimate;
+    use super::{decimate, time_marks};
+
+    #[test]
+    fn time_axes_get_about_five_round_labelled_ticks_at_every_zoom() {
+        for (lo, hi, step) in [
+            (0.0, 8.7, 2.0),
+            (66.2, 126.2, 20.0),
+            (0.0, 0.03, 0.01),
+            (1000.0, 1600.0, 200.0),
+        ] {
+            let marks = time_marks(egui_plot::GridInput {
+                bounds: (lo, hi),
+                base_step_size: 1e-6,
+            });
+            let major: Vec<f64> = marks
+                .iter()
+                .filter(|m| m.step_size == step)
+                .map(|m| m.value)
+                .collect();
+            assert!((3..=6).contains(&major.len()), "{lo}..{hi}: {major:?}");
+            for v in &major {
+                assert!(
+                    (v / step - (v / step).round()).abs() < 1e-9,
+                    "{v} is not a multiple of {step}"
+                );
+                assert!((lo..=hi).contains(v));
+            }
+            assert_eq!(
+                marks.len(),
+                marks.iter().filter(|m| m.step_size == step / 5.0).count() + major.len()
+            );
+        }
+        assert!(
+            time_marks(egui_plot::GridInput {
+                bounds: (3.0, 3.0),
+                base_step_size: 1e-6
+            })
+            .is_empty()
+        );
+    }
 
     #[test]
     fn decimation_keeps_the_ends_and_the_extremes_of_each_column() {
