@@ -575,7 +575,7 @@ impl Worker {
         sim.positions_into(&mut s.gas.positions);
         s.gas.velocities.clear();
         if self.color_mode == ColorMode::Speed {
-            s.gas.velocities.extend(sim.disks().iter().map(|d| d.vel));
+            sim.velocities_into(&mut s.gas.velocities);
         }
         // the hexatic order once, for the cluster measure and the colours
         let structure = self.measure_clusters || self.color_mode == ColorMode::Structure;

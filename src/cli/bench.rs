@@ -13,7 +13,7 @@ use crate::physics::{EventCounts, Simulation};
 /// Flags of `granular-gas bench`.
 #[derive(Args, Debug)]
 pub struct BenchArgs {
-    /// Run only this scene (elastic-1089, elastic-11025, elastic-102400, fig1a, homogeneous)
+    /// Run only this scene (elastic-1089, elastic-11025, elastic-102400, elastic-1048576, fig1a, fig1a-102400, homogeneous)
     #[arg(long, value_name = "NAME")]
     scene: Option<String>,
     /// Collisions to time per scene [default: 4000000]
@@ -149,6 +149,17 @@ struct SceneResult {
     /// above are the fastest run's).
     repeats: u32,
     ns_per_collision_median: f64,
+    /// Wall time to build the gas (lattice, velocities, first prediction),
+    /// equilibrate it and switch dissipation and driving on, s (fastest run).
+    setup_s: f64,
+    /// Peak resident memory of the process so far, bytes (Linux; 0
+    /// elsewhere), and per disk of this scene.
+    peak_rss_bytes: u64,
+    peak_rss_per_disk: f64,
+    /// ns per collision over that of elastic-1089 in the same process
+    /// (when both were run).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    growth: Option<f64>,
     /// Per collision: cell crossings, stale predictions, kicks × N (disks kicked).
     crossings_per_collision: f64,
     stale_per_collision: f64,
@@ -240,9 +251,22 @@ fn scenes() -> Vec<Scene> {
             warm_up: 0.0,
         },
         Scene {
+            name: "elastic-1048576",
+            params: elastic(1 << 20),
+            warm_up: 0.0,
+        },
+        Scene {
             name: "fig1a",
             params: preset("fig1a"),
             warm_up: 2.0,
+        },
+        Scene {
+            name: "fig1a-102400",
+            params: Params {
+                n: 102_400,
+                ..preset("fig1a")
+            },
+            warm_up: 0.2,
         },
         Scene {
             name: "homogeneous",
@@ -256,8 +280,10 @@ fn measure(scene: &Scene, target: u64) -> Result<SceneResult, Failure> {
     let params = resolved(&scene.params);
     let fail =
         |e: crate::experiment::run::RunError| Failure::Stopped(format!("{}: {e}", scene.name));
+    let setup = Instant::now();
     let (mut sim, _) = initial_simulation(&params).map_err(fail)?;
     equilibrate_and_switch_on(&mut sim, &params, &mut |_: Progress| {}).map_err(fail)?;
+    let setup_s = setup.elapsed().as_secs_f64();
     sim.advance_to(scene.warm_up).map_err(|e| fail(e.into()))?;
     let start = sim.tallies();
     let t_start = sim.time();
@@ -280,6 +306,10 @@ fn measure(scene: &Scene, target: u64) -> Result<SceneResult, Failure> {
         kicked_disks_per_collision: (events.kicks as f64 * params.n as f64) / c,
         repeats: 1,
         ns_per_collision_median: wall_s * 1e9 / c,
+        setup_s,
+        peak_rss_bytes: peak_rss(),
+        peak_rss_per_disk: peak_rss() as f64 / params.n as f64,
+        growth: None,
         events,
         pipeline: None,
     })
@@ -300,10 +330,25 @@ fn fastest(mut runs: Vec<SceneResult>) -> SceneResult {
     } else {
         0.5 * (runs[k / 2 - 1].ns_per_collision + runs[k / 2].ns_per_collision)
     };
+    let setup_s = runs.iter().map(|r| r.setup_s).fold(f64::INFINITY, f64::min);
     let mut best = runs.swap_remove(0);
+    best.setup_s = setup_s;
     best.repeats = k as u32;
     best.ns_per_collision_median = median;
     best
+}
+
+/// The process's peak resident memory, bytes (`VmHWM` of
+/// `/proc/self/status`; 0 where there is none).
+fn peak_rss() -> u64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find_map(|l| l.strip_prefix("VmHWM:"))
+                .and_then(|v| v.trim().trim_end_matches("kB").trim().parse::<u64>().ok())
+        })
+        .map_or(0, |kb| kb * 1024)
 }
 
 /// Advances until `target` more collisions have happened, in steps sized
@@ -361,7 +406,7 @@ pub fn bench(a: &BenchArgs) -> Result<(), Failure> {
     let mut results = Vec::new();
     if !a.json {
         println!(
-            "{:<16}{:>8}{:>12}{:>10}{:>14}{:>10}{:>10}{:>10}{:>8}{:>10}",
+            "{:<16}{:>8}{:>12}{:>10}{:>14}{:>10}{:>10}{:>10}{:>8}{:>10}{:>9}{:>9}",
             "scene",
             "N",
             "collisions",
@@ -371,7 +416,9 @@ pub fn bench(a: &BenchArgs) -> Result<(), Failure> {
             "median",
             "cross/c",
             "stale/c",
-            "kicked/c"
+            "kicked/c",
+            "setup s",
+            "RSS B/N"
         );
     }
     for s in chosen {
@@ -379,12 +426,16 @@ pub fn bench(a: &BenchArgs) -> Result<(), Failure> {
             .map(|_| measure(s, target))
             .collect::<Result<Vec<_>, _>>()?;
         let mut r = fastest(runs);
+        r.growth = results
+            .iter()
+            .find(|b: &&SceneResult| b.scene == "elastic-1089")
+            .map(|b| r.ns_per_collision / b.ns_per_collision);
         if a.pipeline {
             r.pipeline = Some(pipeline(s, &r)?);
         }
         if !a.json {
             println!(
-                "{:<16}{:>8}{:>12}{:>10.2}{:>14.3e}{:>10.1}{:>10.1}{:>10.3}{:>8.3}{:>10.3}",
+                "{:<16}{:>8}{:>12}{:>10.2}{:>14.3e}{:>10.1}{:>10.1}{:>10.3}{:>8.3}{:>10.3}{:>9.2}{:>9.0}",
                 r.scene,
                 r.n,
                 r.collisions,
@@ -394,10 +445,28 @@ pub fn bench(a: &BenchArgs) -> Result<(), Failure> {
                 r.ns_per_collision_median,
                 r.crossings_per_collision,
                 r.stale_per_collision,
-                r.kicked_disks_per_collision
+                r.kicked_disks_per_collision,
+                r.setup_s,
+                r.peak_rss_per_disk
             );
         }
         results.push(r);
+    }
+    if !a.json
+        && results
+            .iter()
+            .any(|r| r.growth.is_some() && r.scene != "elastic-1089")
+    {
+        println!("\ngrowth of the cost per collision over elastic-1089 (this process):");
+        for r in results.iter().filter(|r| r.growth.is_some()) {
+            println!(
+                "{:<16}{:>8}{:>10.1} ns{:>8.2}x",
+                r.scene,
+                r.n,
+                r.ns_per_collision,
+                r.growth.unwrap_or(f64::NAN)
+            );
+        }
     }
     if a.pipeline && !a.json {
         println!(

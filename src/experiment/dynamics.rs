@@ -113,7 +113,8 @@ impl Dynamics for Simulation {
     }
 
     fn velocities(&self) -> impl Iterator<Item = [f64; 2]> + '_ {
-        self.disks().iter().map(|d| d.vel)
+        let (disks, places) = (self.disks(), self.storage_places());
+        places.iter().map(move |&k| disks[k as usize].vel)
     }
 
     fn positions_into(&self, out: &mut Vec<[f64; 2]>) {

@@ -170,6 +170,26 @@ impl CellGrid {
         count as u8
     }
 
+    /// Renumbers the disks cell by cell: the members of cell 0 in slot
+    /// order, then those of cell 1, and so on in row-major order, become
+    /// disks 0, 1, 2, ...; each member is overwritten with its new number
+    /// (its slot stays). Returns the old number of each new one, so that
+    /// disks that can touch are stored together.
+    pub fn renumber(&mut self) -> Vec<u32> {
+        let cells = self.per_side * self.per_side;
+        let stride = 1 + self.capacity;
+        let mut order = Vec::new();
+        for c in 0..cells {
+            let base = c * stride;
+            let count = self.slots[base] as usize;
+            for slot in &mut self.slots[base + 1..base + 1 + count] {
+                order.push(*slot);
+                *slot = (order.len() - 1) as u32;
+            }
+        }
+        order
+    }
+
     /// Removes the disk in slot `slot` of cell `c`, moving the cell's last
     /// member into that slot, and returns the disk now in it (the removed
     /// one if it was the last): its slot has changed to `slot`.
@@ -234,5 +254,20 @@ mod tests {
             }
         }
         assert_eq!(g.bounds(8).1, 10.0);
+    }
+
+    #[test]
+    fn renumbering_goes_cell_by_cell_and_keeps_slots() {
+        let mut g = CellGrid::new(10.0, 1.0);
+        let (a, b) = (g.index(3, 2), g.index(0, 1));
+        // disks 0..4, scattered over two cells
+        for (i, c) in [(0, a), (1, b), (2, a), (3, b)] {
+            g.insert(c, i);
+        }
+        let order = g.renumber();
+        // cell b (row 1) comes before cell a (row 2)
+        assert_eq!(order, vec![1, 3, 0, 2]);
+        assert_eq!(g.members(b), &[0, 1]);
+        assert_eq!(g.members(a), &[2, 3]);
     }
 }

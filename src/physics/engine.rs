@@ -22,6 +22,12 @@
 //!   above).
 //! - **Kicks** bring every disk to the present, change all velocities, and
 //!   predict everything again with a half stencil (each pair once).
+//! - **Locality**: in gases of [`REORDER_MIN_DISKS`] disks or more, every
+//!   [`REORDER_COLLISIONS_PER_DISK`] collisions per disk the disks are
+//!   stored again in the order of their cells, row by row, so that the
+//!   disks one event reads lie together in memory whatever the gas did
+//!   since (a disk keeps its identity: outputs, and the kicks' random
+//!   numbers, go by identity, not by storage place).
 //! - **Memory**: a disk is one 64-byte cache line; the loop prefetches the
 //!   disks whose events come next, and their partners; coin-toss decisions
 //!   (which candidate is earliest, which wall comes first, which axis a
@@ -66,6 +72,11 @@ use super::theory::MeanField;
 const COLLAPSE_WINDOW: u64 = 100_000;
 /// A collision rate this many times the Enskog rate is taken as a collapse.
 const COLLAPSE_RATE_FACTOR: f64 = 1e6;
+/// Gases of at least this many disks are stored again in cell order from
+/// time to time; smaller ones fit in the caches anyway.
+pub const REORDER_MIN_DISKS: usize = 16_384;
+/// Collisions per disk between two reorderings of the storage.
+pub const REORDER_COLLISIONS_PER_DISK: u64 = 20;
 
 /// Why a run had to stop.
 #[derive(Clone, Debug, Error, PartialEq)]
@@ -145,6 +156,12 @@ pub struct Simulation {
     watch_events: u64,
     watch_start: f64,
     kick_buffer: Vec<[f64; 2]>,
+    /// The identity (number at creation) of the disk stored at each place.
+    identity: Vec<u32>,
+    /// Where the disk of each identity is stored.
+    storage: Vec<u32>,
+    /// Collision count at which the storage is put in cell order again.
+    reorder_at: u64,
     /// Working space of the predictions (not part of the state).
     #[serde(skip)]
     scratch: Box<Scratch>,
@@ -250,6 +267,13 @@ impl Simulation {
             watch_events: 0,
             watch_start: 0.0,
             kick_buffer: Vec::with_capacity(n),
+            identity: (0..n as u32).collect(),
+            storage: (0..n as u32).collect(),
+            reorder_at: if n >= REORDER_MIN_DISKS {
+                REORDER_COLLISIONS_PER_DISK * n as u64
+            } else {
+                u64::MAX
+            },
             scratch: Box::default(),
             pending: Default::default(),
             disks,
@@ -389,6 +413,9 @@ impl Simulation {
                 self.time = t_event;
                 self.disk_event(i, t_event);
                 self.watch_for_collapse()?;
+                if self.tallies.counts.collisions >= self.reorder_at {
+                    self.reorder();
+                }
             }
         }
         if t_stop > self.time {
@@ -541,9 +568,17 @@ impl Simulation {
         self.sync_all();
         let driving = self.driving.expect("kick without driving");
         let mut buffer = std::mem::take(&mut self.kick_buffer);
-        driving.draw(self.disks.iter().map(|d| d.vel), &mut self.rng, &mut buffer);
+        // by identity: each disk draws the same random numbers wherever it
+        // is stored
+        let disks = &self.disks;
+        driving.draw(
+            self.storage.iter().map(|&k| disks[k as usize].vel),
+            &mut self.rng,
+            &mut buffer,
+        );
         let mut gained = 0.0;
-        for (d, k) in self.disks.iter_mut().zip(&buffer) {
+        for (&place, k) in self.storage.iter().zip(&buffer) {
+            let d = &mut self.disks[place as usize];
             gained += 2.0 * (d.vel[0] * k[0] + d.vel[1] * k[1]) + k[0] * k[0] + k[1] * k[1];
             d.vel[0] += k[0];
             d.vel[1] += k[1];
@@ -559,6 +594,31 @@ impl Simulation {
         self.check_temperature()?;
         self.predict_all();
         Ok(())
+    }
+
+    /// Stores the disks again in the order of their cells (row by row, each
+    /// cell's members in slot order), so that the disks an event reads lie
+    /// together in memory, and predicts everything afresh under the new
+    /// numbers. Nothing physical changes; predictions made again at the
+    /// present can differ from the old ones by round-off.
+    fn reorder(&mut self) {
+        let n = self.disks.len();
+        self.reorder_at = self.tallies.counts.collisions + REORDER_COLLISIONS_PER_DISK * n as u64;
+        self.sync_all();
+        let order = self.cells.renumber();
+        debug_assert_eq!(order.len(), n);
+        let disks: Vec<Disk> = order.iter().map(|&old| self.disks[old as usize]).collect();
+        let identity: Vec<u32> = order
+            .iter()
+            .map(|&old| self.identity[old as usize])
+            .collect();
+        for (place, &id) in identity.iter().enumerate() {
+            self.storage[id as usize] = place as u32;
+        }
+        self.disks = disks;
+        self.identity = identity;
+        self.tallies.counts.reorders += 1;
+        self.predict_all();
     }
 
     // ----- predictions -------------------------------------------------------

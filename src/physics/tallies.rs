@@ -14,6 +14,9 @@ pub struct EventCounts {
     pub stale: u64,
     /// Dissipative collisions the TC model made elastic.
     pub tc_activations: u64,
+    /// Times the disks were stored again in cell order (locality).
+    #[serde(default)]
+    pub reorders: u64,
 }
 
 impl std::ops::Sub for EventCounts {
@@ -27,6 +30,7 @@ impl std::ops::Sub for EventCounts {
             kicks: self.kicks - earlier.kicks,
             stale: self.stale - earlier.stale,
             tc_activations: self.tc_activations - earlier.tc_activations,
+            reorders: self.reorders - earlier.reorders,
         }
     }
 }

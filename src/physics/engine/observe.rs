@@ -33,12 +33,28 @@ impl Simulation {
         self.cells.per_side()
     }
 
-    /// The disks as stored (positions at their own times).
+    /// The disks as stored (positions at their own times), in storage
+    /// order, which changes as the gas moves (see
+    /// [`Simulation::identities`]); for anything per disk use
+    /// [`Simulation::positions`] and [`Simulation::velocities`], which go
+    /// by identity.
     pub fn disks(&self) -> &[Disk] {
         &self.disks
     }
 
-    /// Positions at the present, wrapped into the box, m.
+    /// Where in [`Simulation::disks`] the disk of each identity is stored.
+    pub fn storage_places(&self) -> &[u32] {
+        &self.storage
+    }
+
+    /// The identity (number at creation, the index into the positions
+    /// given to [`Simulation::new`]) of the disk at each place of
+    /// [`Simulation::disks`].
+    pub fn identities(&self) -> &[u32] {
+        &self.identity
+    }
+
+    /// Positions at the present, wrapped into the box, m, by identity.
     pub fn positions(&self) -> Vec<[f64; 2]> {
         let mut out = Vec::with_capacity(self.disks.len());
         self.positions_into(&mut out);
@@ -60,7 +76,8 @@ impl Simulation {
             }
         };
         out.clear();
-        out.extend(self.disks.iter().map(|d| {
+        out.extend(self.storage.iter().map(|&place| {
+            let d = &self.disks[place as usize];
             let dt = self.time - d.t;
             [
                 wrap(d.pos[0] + d.vel[0] * dt),
@@ -69,9 +86,22 @@ impl Simulation {
         }));
     }
 
-    /// Velocities, m/s.
+    /// Velocities, m/s, by identity.
     pub fn velocities(&self) -> Vec<[f64; 2]> {
-        self.disks.iter().map(|d| d.vel).collect()
+        let mut out = Vec::with_capacity(self.disks.len());
+        self.velocities_into(&mut out);
+        out
+    }
+
+    /// [`Simulation::velocities`] into `out` (cleared first), reusing its
+    /// memory.
+    pub fn velocities_into(&self, out: &mut Vec<[f64; 2]>) {
+        out.clear();
+        out.extend(
+            self.storage
+                .iter()
+                .map(|&place| self.disks[place as usize].vel),
+        );
     }
 
     /// The gas now, as a plain record (positions wrapped into the box).

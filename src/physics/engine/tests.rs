@@ -213,3 +213,94 @@ fn periodic_collision_across_the_boundary() {
     assert_eq!(s.tallies().counts.collisions, 1);
     assert!(s.velocities()[0][0] > 0.0);
 }
+
+/// A gas of `n` disks on a jittered square lattice at area fraction about
+/// 0.3, with random velocities (seeded).
+fn lattice_gas(n_side: usize, seed: u64) -> (Geometry, Vec<[f64; 2]>, Vec<[f64; 2]>) {
+    use rand::RngExt;
+    let mut rng = Pcg64Mcg::seed_from_u64(seed);
+    let spacing = 3.0;
+    let g = Geometry {
+        side: spacing * n_side as f64,
+        radius: 0.5,
+        mass: 1.0,
+        v_r: 1.0,
+    };
+    let mut pos = Vec::new();
+    let mut vel = Vec::new();
+    for y in 0..n_side {
+        for x in 0..n_side {
+            pos.push([
+                spacing * (x as f64 + 0.5) + rng.random_range(-0.5..0.5),
+                spacing * (y as f64 + 0.5) + rng.random_range(-0.5..0.5),
+            ]);
+            vel.push([rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)]);
+        }
+    }
+    (g, pos, vel)
+}
+
+#[test]
+fn storing_the_disks_in_cell_order_changes_no_disk_and_the_physics_only_at_round_off() {
+    let (g, pos, vel) = lattice_gas(30, 7);
+    let mut a = Simulation::with_seed(g, &pos, &vel, 3);
+    a.set_restitution(0.8);
+    // mix the gas, so the storage is far from cell order
+    a.advance_to(20.0).unwrap();
+    let mut b = a.clone();
+    let (p0, v0) = (b.positions(), b.velocities());
+    b.reorder();
+    assert_eq!(b.tallies().counts.reorders, 1);
+    // the same disks, by identity, bit for bit
+    assert_eq!(b.positions(), p0);
+    assert_eq!(b.velocities(), v0);
+    assert_ne!(b.identities(), a.identities(), "the storage order changed");
+    // stored in cell order: cell indices never decrease along the storage
+    let cell = |d: &Disk| d.cell[1] as usize * b.cells_per_side() + d.cell[0] as usize;
+    assert!(b.disks().windows(2).all(|w| cell(&w[0]) <= cell(&w[1])));
+    for (place, &id) in b.identities().iter().enumerate() {
+        assert_eq!(b.storage_places()[id as usize] as usize, place);
+    }
+    // the same events and, over a collision or two per disk, the same
+    // positions up to round-off
+    let t = a.time() + 0.5;
+    a.advance_to(t).unwrap();
+    b.advance_to(t).unwrap();
+    let (ca, cb) = (a.tallies().counts, b.tallies().counts);
+    assert_eq!(ca.collisions, cb.collisions);
+    assert!(ca.collisions > 1000, "{ca:?}");
+    let worst = a
+        .positions()
+        .iter()
+        .zip(b.positions())
+        .map(|(p, q)| (p[0] - q[0]).abs().max((p[1] - q[1]).abs()))
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-9, "positions differ by {worst} m");
+    assert!((a.kinetic_energy() - b.kinetic_energy()).abs() < 1e-12 * a.kinetic_energy());
+}
+
+#[test]
+fn kicks_go_by_identity_so_a_reordered_driven_gas_draws_the_same_kicks() {
+    let (g, pos, vel) = lattice_gas(20, 11);
+    let mut a = Simulation::with_seed(g, &pos, &vel, 5);
+    a.advance_to(10.0).unwrap();
+    a.set_driving(Some(Driving {
+        delta: 1.0,
+        kick_std: 0.1,
+        v_r: 1.0,
+        v_floor: 0.0,
+        period: 0.5,
+    }));
+    let mut b = a.clone();
+    b.reorder();
+    // one kick and nothing else: advance to just past it, in steps that
+    // see no collision between
+    let t_kick = a.next_kick;
+    a.kick(t_kick).unwrap();
+    b.kick(t_kick).unwrap();
+    assert_eq!(
+        a.velocities(),
+        b.velocities(),
+        "each disk got the same kick"
+    );
+}
