@@ -593,6 +593,7 @@ impl Controls {
             plot.include_x(from.map_or(0.0, |t0| t0.max(0.0)))
                 .include_x(now)
                 .x_grid_spacer(time_marks)
+                .x_axis_formatter(|mark, _| time_label(mark))
         }
 
         // Beside each other, each side's T is shown over its own T_mf
@@ -848,34 +849,37 @@ impl Controls {
 }
 
 /// Grid marks of a time axis: a labelled tick every 1, 2 or 5 × 10^k
-/// seconds, about five across the plot at every zoom, and four unlabelled
-/// lines between them.
+/// seconds, three or four across the plot at every zoom (egui_plot labels
+/// a time axis only where its ticks are at least 60 points apart, and a
+/// plot beside the gas is about 300 points wide).
 pub fn time_marks(input: egui_plot::GridInput) -> Vec<egui_plot::GridMark> {
     let (lo, hi) = input.bounds;
     let span = hi - lo;
     if !(span.is_finite() && span > 0.0) {
         return Vec::new();
     }
-    let raw = span / 5.0;
+    let raw = span / 3.5;
     let magnitude = 10f64.powf(raw.log10().floor());
     let step = [1.0, 2.0, 5.0, 10.0]
         .iter()
         .map(|m| m * magnitude)
         .find(|s| *s >= raw)
         .unwrap_or(10.0 * magnitude);
-    let minor = step / 5.0;
-    let first = (lo / minor).ceil() as i64;
-    let last = (hi / minor).floor() as i64;
+    let first = (lo / step).ceil() as i64;
+    let last = (hi / step).floor() as i64;
     (first..=last)
-        .map(|k| {
-            let value = k as f64 * minor;
-            let major = k.rem_euclid(5) == 0;
-            egui_plot::GridMark {
-                value,
-                step_size: if major { step } else { minor },
-            }
+        .map(|k| egui_plot::GridMark {
+            value: k as f64 * step,
+            step_size: step,
         })
         .collect()
+}
+
+/// A tick label of [`time_marks`]: as many decimals as its step needs
+/// (0.5 s steps get one, egui_plot's own rounding would give none).
+pub fn time_label(mark: egui_plot::GridMark) -> String {
+    let decimals = (-(mark.step_size.log10() + 1e-9).floor()).max(0.0) as usize;
+    format!("{:.*}", decimals, mark.value)
 }
 
 /// `points` (sorted by x) cut down to the first point, then the smallest
@@ -952,12 +956,13 @@ fn color_bar(ui: &mut egui::Ui, lo: &str, title: &str, hi: &str) {
 
 #[cfg(test)]
 mod tests {
-    use super::{decimate, time_marks};
+    use super::{decimate, time_label, time_marks};
 
     #[test]
-    fn time_axes_get_about_five_round_labelled_ticks_at_every_zoom() {
+    fn time_axes_get_a_few_round_labelled_ticks_at_every_zoom() {
         for (lo, hi, step) in [
-            (0.0, 8.7, 2.0),
+            (0.0, 8.7, 5.0),
+            (0.0, 1.6, 0.5),
             (66.2, 126.2, 20.0),
             (0.0, 0.03, 0.01),
             (1000.0, 1600.0, 200.0),
@@ -971,7 +976,7 @@ mod tests {
                 .filter(|m| m.step_size == step)
                 .map(|m| m.value)
                 .collect();
-            assert!((3..=6).contains(&major.len()), "{lo}..{hi}: {major:?}");
+            assert!((2..=5).contains(&major.len()), "{lo}..{hi}: {major:?}");
             for v in &major {
                 assert!(
                     (v / step - (v / step).round()).abs() < 1e-9,
@@ -979,10 +984,7 @@ mod tests {
                 );
                 assert!((lo..=hi).contains(v));
             }
-            assert_eq!(
-                marks.len(),
-                marks.iter().filter(|m| m.step_size == step / 5.0).count() + major.len()
-            );
+            assert_eq!(marks.len(), major.len(), "every mark is a labelled one");
         }
         assert!(
             time_marks(egui_plot::GridInput {
@@ -991,6 +993,11 @@ mod tests {
             })
             .is_empty()
         );
+        let label = |value, step_size| time_label(egui_plot::GridMark { value, step_size });
+        assert_eq!(label(1.5, 0.5), "1.5");
+        assert_eq!(label(40.0, 20.0), "40");
+        assert_eq!(label(0.03, 0.01), "0.03");
+        assert_eq!(label(2.0, 1.0), "2");
     }
 
     #[test]

@@ -340,7 +340,7 @@ pub fn run_window(options: WindowOptions) -> Result<WindowReport, WindowError> {
 
 /// DejaVu Sans (shipped in `assets/`) behind egui's own fonts, so Greek
 /// letters and symbols never show as empty boxes.
-fn install_fonts(ctx: &egui::Context) {
+pub fn install_fonts(ctx: &egui::Context) {
     let mut fonts = egui::FontDefinitions::default();
     fonts.font_data.insert(
         "DejaVuSans".into(),
