@@ -165,10 +165,9 @@ pub struct Simulation {
     /// Working space of the predictions (not part of the state).
     #[serde(skip)]
     scratch: Box<Scratch>,
-    /// Working space of the prediction of all disks: the predictions, and
-    /// the queue's keys and payloads made from them (not part of the state).
+    /// Working space of the prediction of all disks (not part of the state).
     #[serde(skip)]
-    pending: (Vec<Prediction>, Vec<f64>, Vec<Payload>),
+    pending: Vec<Prediction>,
 }
 
 /// What the neighbour scans read of simulation `$s` now (a macro, not a
@@ -266,7 +265,7 @@ impl Simulation {
             enskog_coefficient,
             watch_events: 0,
             watch_start: 0.0,
-            kick_buffer: Vec::with_capacity(n),
+            kick_buffer: Vec::new(),
             identity: (0..n as u32).collect(),
             storage: (0..n as u32).collect(),
             reorder_at: if n >= REORDER_MIN_DISKS {
@@ -607,16 +606,30 @@ impl Simulation {
         self.sync_all();
         let order = self.cells.renumber();
         debug_assert_eq!(order.len(), n);
-        let disks: Vec<Disk> = order.iter().map(|&old| self.disks[old as usize]).collect();
-        let identity: Vec<u32> = order
-            .iter()
-            .map(|&old| self.identity[old as usize])
-            .collect();
-        for (place, &id) in identity.iter().enumerate() {
+        // in place, cycle by cycle (no second copy of the disks at 10⁶)
+        let mut done = vec![false; n];
+        for start in 0..n {
+            if done[start] {
+                continue;
+            }
+            let (disk, id) = (self.disks[start], self.identity[start]);
+            let mut k = start;
+            loop {
+                done[k] = true;
+                let from = order[k] as usize;
+                if from == start {
+                    self.disks[k] = disk;
+                    self.identity[k] = id;
+                    break;
+                }
+                self.disks[k] = self.disks[from];
+                self.identity[k] = self.identity[from];
+                k = from;
+            }
+        }
+        for (place, &id) in self.identity.iter().enumerate() {
             self.storage[id as usize] = place as u32;
         }
-        self.disks = disks;
-        self.identity = identity;
         self.tallies.counts.reorders += 1;
         self.predict_all();
     }
@@ -690,7 +703,7 @@ impl Simulation {
     /// once ([`neighbours::predict_everyone`]), then the queue rebuilt.
     fn predict_all(&mut self) {
         let now = self.time;
-        let (mut pending, mut keys, mut payloads) = std::mem::take(&mut self.pending);
+        let mut pending = std::mem::take(&mut self.pending);
         pending.clear();
         for i in 0..self.disks.len() {
             let (crossing, axis) = self.next_crossing(&Mover::of(&self.disks[i]));
@@ -701,16 +714,16 @@ impl Simulation {
             });
         }
         neighbours::predict_everyone(gas!(self), &mut pending);
-        keys.clear();
-        keys.extend(pending.iter().map(Prediction::key));
-        payloads.clear();
-        payloads.extend(pending.iter().map(|p| Payload {
-            collision: p.collision,
-            partner: p.partner,
-            partner_events: p.partner_events,
-        }));
-        self.queue.rebuild(&keys, &payloads, now);
-        self.pending = (pending, keys, payloads);
+        self.queue.rebuild_with(pending.len(), now, |i| {
+            let p = &pending[i];
+            let payload = Payload {
+                collision: p.collision,
+                partner: p.partner,
+                partner_events: p.partner_events,
+            };
+            (p.key(), payload)
+        });
+        self.pending = pending;
     }
 
     // ----- bookkeeping and watchdogs ----------------------------------------

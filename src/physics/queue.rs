@@ -130,7 +130,13 @@ impl EventQueue {
     /// reusing its memory.
     pub fn rebuild(&mut self, times: &[f64], payloads: &[Payload], now: f64) {
         assert_eq!(times.len(), payloads.len());
-        self.n = times.len();
+        self.rebuild_with(times.len(), now, |i| (times[i], payloads[i]));
+    }
+
+    /// [`EventQueue::rebuild`] for `n` disks whose times and payloads
+    /// `entry(i)` gives (asked twice per disk), without lists of them.
+    pub fn rebuild_with(&mut self, n: usize, now: f64, entry: impl Fn(usize) -> (f64, Payload)) {
+        self.n = n;
         self.buckets = (BUCKETS_PER_DISK * self.n).max(1).next_power_of_two();
         assert!(self.buckets <= 1 << 28, "too many disks for the queue");
         let end = self.end();
@@ -143,7 +149,8 @@ impl EventQueue {
         self.in_buckets = 0;
         // Event rate ≈ Σ 1 / (mean wait of a disk) ≈ count / mean residual.
         let (mut count, mut sum) = (0usize, 0.0);
-        for &t in times {
+        for i in 0..n {
+            let t = entry(i).0;
             if t.is_finite() {
                 count += 1;
                 sum += t - now;
@@ -155,8 +162,9 @@ impl EventQueue {
             1.0
         };
         self.start_year(now, width);
-        for (i, (&t, p)) in times.iter().zip(payloads).enumerate() {
-            self.set_payload(i, p);
+        for i in 0..n {
+            let (t, p) = entry(i);
+            self.set_payload(i, &p);
             self.link(i as u32, t);
         }
         self.exhausted = self.in_buckets == 0 && self.words[self.far_head()] == end;

@@ -255,9 +255,15 @@ fn storing_the_disks_in_cell_order_changes_no_disk_and_the_physics_only_at_round
     assert_eq!(b.positions(), p0);
     assert_eq!(b.velocities(), v0);
     assert_ne!(b.identities(), a.identities(), "the storage order changed");
-    // stored in cell order: cell indices never decrease along the storage
-    let cell = |d: &Disk| d.cell[1] as usize * b.cells_per_side() + d.cell[0] as usize;
-    assert!(b.disks().windows(2).all(|w| cell(&w[0]) <= cell(&w[1])));
+    // stored cell by cell: the disks of one cell lie together
+    let mut seen = std::collections::HashSet::new();
+    let mut last = None;
+    for d in b.disks() {
+        if last != Some(d.cell) {
+            assert!(seen.insert(d.cell), "cell {:?} stored in two places", d.cell);
+            last = Some(d.cell);
+        }
+    }
     for (place, &id) in b.identities().iter().enumerate() {
         assert_eq!(b.storage_places()[id as usize] as usize, place);
     }
