@@ -343,7 +343,7 @@ impl Controls {
         let mut n = p.n as u32;
         if ui
             .add(
-                egui::Slider::new(&mut n, 16..=102_400)
+                egui::Slider::new(&mut n, 16..=1_048_576)
                     .text("N")
                     .logarithmic(true),
             )
