@@ -260,7 +260,11 @@ fn storing_the_disks_in_cell_order_changes_no_disk_and_the_physics_only_at_round
     let mut last = None;
     for d in b.disks() {
         if last != Some(d.cell) {
-            assert!(seen.insert(d.cell), "cell {:?} stored in two places", d.cell);
+            assert!(
+                seen.insert(d.cell),
+                "cell {:?} stored in two places",
+                d.cell
+            );
             last = Some(d.cell);
         }
     }
