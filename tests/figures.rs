@@ -38,6 +38,7 @@ fn synthetic(alpha_true: f64, b: f64, samples: usize, seed: u64, lim: f64) -> Ru
         seed,
         t_eq: None,
         t_eq_err: None,
+        stationary: None,
         t_mf: None,
         var_vx: Some(sum2 / samples as f64),
         kurtosis: None,

@@ -6,4 +6,5 @@ pub mod blocking;
 pub mod fit;
 pub mod goodness;
 pub mod histogram;
+pub mod stationarity;
 pub mod structure;

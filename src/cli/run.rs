@@ -5,8 +5,10 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::{Failure, SimArgs};
+use crate::analysis::stationarity::DRIFT_Z;
 use crate::experiment::checkpoint::{self, CheckpointError, CheckpointObserver};
 use crate::experiment::files::{self, FileError};
+use crate::experiment::report::SteadyStateEvidence;
 use crate::experiment::run::{Observer, Report, RunError, RunState};
 use crate::experiment::trajectory::{TrajectoryObserver, TrajectoryWriter};
 use crate::physics::Simulation;
@@ -152,6 +154,9 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
             }
         }
     }
+    if let Some(e) = out.report.steady_state.filter(|e| !e.stationary) {
+        eprintln!("warning: {}", not_steady(&e, &out.report));
+    }
     if a.json {
         println!(
             "{}",
@@ -161,6 +166,25 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
         print!("{}", summary(&out.report, a.sim.preset.as_deref()));
     }
     Ok(())
+}
+
+/// Why a window failed its stationarity test, and what to do.
+fn not_steady(e: &SteadyStateEvidence, r: &Report) -> String {
+    let why = if e.transient_unsettled {
+        "T had not settled within the first half of the window (MSER-5)".to_string()
+    } else if e.drift_z.abs() >= DRIFT_Z {
+        format!(
+            "T drifts by {:+.3e} ± {:.1e} across it (z = {:.1})",
+            e.drift, e.drift_err, e.drift_z
+        )
+    } else {
+        format!("only {} samples are left after the transient", e.samples)
+    };
+    format!(
+        "the steady-state window t = {:.4} .. {} s is not stationary by its own test: {why}; \
+         T_eq is not a steady-state value: run longer (--t-end) or discard more (--transient)",
+        e.transient_s, r.window.end
+    )
 }
 
 fn opt(v: Option<f64>, prec: usize) -> String {
@@ -210,6 +234,22 @@ fn summary(r: &Report, preset: Option<&str>) -> String {
                 );
             }
             s += "\n";
+            if let Some(e) = &r.steady_state {
+                s += &format!(
+                    "  steady state: {:.4} s of transient discarded (floor {:.4} s; MSER-5), {} samples, drift {:+.2e} ± {:.1e} across them (z = {:.1}): {}\n",
+                    e.transient_s,
+                    e.transient_floor_s,
+                    e.samples,
+                    e.drift,
+                    e.drift_err,
+                    e.drift_z,
+                    if e.stationary {
+                        "stationary"
+                    } else {
+                        "NOT stationary"
+                    }
+                );
+            }
             if r.window.blocking.is_some_and(|b| !b.converged) {
                 s += "  (the window is short against the correlation time: the error is a lower bound)\n";
             }

@@ -8,6 +8,7 @@ use super::dynamics::{Dynamics, EnergySums};
 use super::run::{RunState, TraceRow};
 use crate::analysis::blocking::{BlockEstimate, block_average};
 use crate::analysis::histogram::{Histogram, MomentSummary};
+use crate::analysis::stationarity::{Stationarity, stationarity};
 use crate::physics::initial::Lattice;
 use crate::physics::params::Params;
 use crate::physics::{EventCounts, GasState, Simulation, theory};
@@ -52,6 +53,36 @@ pub struct Window {
     pub samples: usize,
     /// The block-averaging estimate of the mean temperature.
     pub blocking: Option<BlockEstimate>,
+}
+
+/// The evidence that the steady state was steady: the transient discarded
+/// before `T_eq`, chosen from the data (MSER-5 over the interval
+/// temperatures after the fixed floor of `--transient`), and the drift of
+/// what was kept ([`crate::analysis::stationarity`]).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SteadyStateEvidence {
+    /// The transient actually discarded before `T_eq`, s after switch-on.
+    pub transient_s: f64,
+    /// Its fixed floor (`--transient`, by default 5 mean-field relaxation
+    /// times), s.
+    pub transient_floor_s: f64,
+    /// Samples `T_eq` averages.
+    pub samples: usize,
+    /// Drift of T across them (last quarter's mean minus the first's,
+    /// over 0.75), paper's units, with its standard error and their ratio.
+    pub drift: f64,
+    /// Standard error of `drift`.
+    pub drift_err: f64,
+    /// `drift / drift_err`; `|z| ≥ 3` is a drift.
+    pub drift_z: f64,
+    /// The block-averaging error of `T_eq` alone (`t_eq_err` adds the
+    /// drift the test cannot reject).
+    pub t_eq_err_statistical: f64,
+    /// Whether MSER's transient ran to the end of its search (the first
+    /// half of the window): T had not settled within it.
+    pub transient_unsettled: bool,
+    /// The verdict: settled, no drift, enough samples.
+    pub stationary: bool,
 }
 
 /// Energy bookkeeping over the run after switch-on, J.
@@ -99,7 +130,8 @@ pub struct Report {
     pub engine_collisions_per_s: f64,
     /// Steady-state mean temperature (stationary runs only).
     pub t_eq: Option<f64>,
-    /// Its standard error, by block averaging.
+    /// Its standard error: block averaging, with the drift the window's own
+    /// test cannot reject added ([`SteadyStateEvidence`]).
     pub t_eq_err: Option<f64>,
     /// Time-averaged temperature over the window, stationary or not.
     pub t_mean: Option<f64>,
@@ -119,6 +151,8 @@ pub struct Report {
     pub max_overlap: f64,
     /// The steady-state window.
     pub window: Window,
+    /// The evidence that it was steady (stationary runs with samples).
+    pub steady_state: Option<SteadyStateEvidence>,
     /// Event counts after switch-on.
     pub events: EventCounts,
     /// Energy bookkeeping after switch-on.
@@ -191,6 +225,9 @@ pub struct WindowAverages<T> {
     /// Block-averaging estimate of the steady-state temperature, for
     /// stationary runs.
     pub t_eq: Option<BlockEstimate>,
+    /// The series' own test of its stationarity (`t_eq` averages what it
+    /// kept), for stationary runs.
+    pub evidence: Option<Stationarity>,
 }
 
 impl<D: Dynamics> RunState<D> {
@@ -201,6 +238,7 @@ impl<D: Dynamics> RunState<D> {
         let t_end = self.params.t_end;
         let end = self.sim.tallies();
         let blocking = block_average(&self.steady);
+        let evidence = stationarity(&self.steady).filter(|_| self.params.is_stationary());
         let (start, at_start) = self.window.unwrap_or((t_end, end));
         let seconds = t_end - start;
         let has_window = seconds > 0.0 && !self.steady.is_empty();
@@ -218,7 +256,8 @@ impl<D: Dynamics> RunState<D> {
             has_window,
             tallies,
             t_mean: has_window.then(|| energy_time / (seconds * unit)),
-            t_eq: blocking.filter(|_| self.params.is_stationary()),
+            t_eq: evidence.map(|e| e.blocking),
+            evidence,
         }
     }
 
@@ -283,7 +322,7 @@ impl RunState<Simulation> {
             collisions_per_s: end.counts.collisions as f64 / wall_s,
             engine_collisions_per_s: end.counts.collisions as f64 / engine_wall_s,
             t_eq,
-            t_eq_err: avg.t_eq.map(|b| b.std_error),
+            t_eq_err: avg.evidence.map(|e| e.std_error),
             t_mean: avg.t_mean,
             t_mf,
             t_ratio: t_eq.zip(t_mf).map(|(a, b)| a / b),
@@ -296,6 +335,21 @@ impl RunState<Simulation> {
             tc_activations: after_on.counts.tc_activations,
             max_overlap: end.max_overlap / (2.0 * params.a),
             window: avg.window,
+            steady_state: avg.evidence.map(|e| {
+                let dt = params.sample_interval();
+                let floor = avg.window.start;
+                SteadyStateEvidence {
+                    transient_s: floor + e.transient_samples as f64 * dt,
+                    transient_floor_s: floor,
+                    samples: e.samples,
+                    drift: e.drift,
+                    drift_err: e.drift_err,
+                    drift_z: e.drift_z,
+                    t_eq_err_statistical: e.blocking.std_error,
+                    transient_unsettled: e.transient_unsettled,
+                    stationary: e.stationary,
+                }
+            }),
             events: after_on.counts,
             energy,
             momentum_relative: if thermal > 0.0 {

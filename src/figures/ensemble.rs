@@ -26,8 +26,13 @@ pub struct RunRecord {
     pub seed: u64,
     /// Steady-state temperature (stationary runs).
     pub t_eq: Option<f64>,
-    /// Its block-averaging error.
+    /// Its error (block averaging and the drift the window's test cannot
+    /// reject).
     pub t_eq_err: Option<f64>,
+    /// Whether the run's window passed its own stationarity test (None:
+    /// no steady state, or a record written before the test existed).
+    #[serde(default)]
+    pub stationary: Option<bool>,
     /// Mean-field temperature, Eq. (4).
     pub t_mf: Option<f64>,
     /// Window mean of `v_x²` (m²/s²).
@@ -76,6 +81,7 @@ pub fn run_unit(u: &Unit) -> Result<RunRecord, RunError> {
         seed: u.params.seed,
         t_eq: r.t_eq,
         t_eq_err: r.t_eq_err,
+        stationary: r.steady_state.map(|e| e.stationary),
         t_mf: r.t_mf,
         var_vx: r.vx.map(|m| m.variance + m.mean * m.mean),
         kurtosis: r.vx.map(|m| m.kurtosis),

@@ -51,7 +51,9 @@ impl Figure for Fig2 {
     }
 
     fn reduce(&self, runs: &[(&Point, Vec<&RunRecord>)]) -> Result<Reduced, String> {
-        let mut csv = String::from("delta,r,runs,t_ratio,t_ratio_err,t_ratio_maxwellian_closure\n");
+        let mut csv = String::from(
+            "delta,r,runs,t_ratio,t_ratio_err,t_ratio_maxwellian_closure,not_stationary\n",
+        );
         let mut by_delta = Curves::new();
         let mut points_json = Vec::new();
         for (p, records) in runs {
@@ -62,8 +64,17 @@ impl Figure for Fig2 {
                 .collect();
             let (m, e) = mean_err(&ratios);
             let closure = maxwellian_closure(delta);
-            let _ = writeln!(csv, "{delta},{r},{},{m},{e},{closure}", ratios.len());
-            points_json.push(json!({"delta": delta, "r": r, "runs": ratios.len(), "t_ratio": m, "t_ratio_err": e}));
+            // runs whose window failed its own stationarity test
+            let drifting = records
+                .iter()
+                .filter(|x| x.stationary == Some(false))
+                .count();
+            let _ = writeln!(
+                csv,
+                "{delta},{r},{},{m},{e},{closure},{drifting}",
+                ratios.len()
+            );
+            points_json.push(json!({"delta": delta, "r": r, "runs": ratios.len(), "t_ratio": m, "t_ratio_err": e, "not_stationary": drifting}));
             by_delta.push(delta, (r, m, e));
         }
         let mut series = Vec::new();
