@@ -26,14 +26,15 @@ fn snapshot_of(params: Params, steps: usize) -> Snapshot {
     let mut w = Worker::new(params);
     w.reset();
     w.apply(Command::SetClusterMeasure(true));
-    let mut last = None;
     for _ in 0..steps {
         w.apply(Command::Step);
         // one snapshot a step, as the window takes them: the cluster
         // measure's series grows with each
-        last = w.snapshot();
+        w.snapshot();
     }
-    last.expect("a snapshot")
+    // the distribution's fit is otherwise remade by the wall clock
+    w.refresh_distribution();
+    w.snapshot().expect("a snapshot")
 }
 
 fn fig3() -> Params {

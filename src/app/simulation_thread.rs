@@ -208,7 +208,18 @@ pub struct Worker {
     /// Simulated time not to run past (the slowest other side of the
     /// compare view plus one slice), s.
     limit: f64,
+    /// Snapshots made so far (large gases measure their clusters with
+    /// every k-th).
+    snapshots_taken: u64,
 }
+
+/// Most disks whose velocities one slice adds to the distribution (a
+/// larger gas contributes every k-th disk).
+pub const DISTRIBUTION_DISKS: usize = 65_536;
+/// Most disks whose crystalline fraction is measured with every snapshot;
+/// a larger gas is measured with every k-th snapshot only (k = N over this,
+/// rounded up), so that the measure stays a small part of the thread's time.
+pub const CLUSTER_DISKS_PER_SNAPSHOT: usize = 131_072;
 
 /// The velocity distribution's fit is remade at most this often.
 pub const DISTRIBUTION_EVERY: Duration = Duration::from_millis(250);
@@ -238,6 +249,7 @@ impl Worker {
             refusal: None,
             distribution: None,
             limit: f64::INFINITY,
+            snapshots_taken: 0,
         }
     }
 
@@ -456,9 +468,12 @@ impl Worker {
         // sum over all disks (this runs after every slice of simulation).
         self.history.push([sim.time(), sim.running_temperature()]);
         // velocity distribution, relative to the rms component (two passes
-        // over the disks, nothing copied)
-        let vx = || sim.disks().iter().map(|d| d.vel[0]);
-        let n = sim.len() as f64;
+        // over the disks, nothing copied); in large gases every k-th disk,
+        // at most DISTRIBUTION_DISKS a slice, so that the slices stay
+        // simulation
+        let stride = sim.len().div_ceil(DISTRIBUTION_DISKS).max(1);
+        let vx = || sim.disks().iter().step_by(stride).map(|d| d.vel[0]);
+        let n = vx().count() as f64;
         let mean = vx().sum::<f64>() / n;
         let var = vx().map(|v| (v - mean).powi(2)).sum::<f64>() / n;
         if var > 0.0 && var.is_finite() {
@@ -466,7 +481,7 @@ impl Worker {
             for v in vx() {
                 self.histogram.add((v - mean) / sd);
             }
-            self.samples += sim.len() as u64;
+            self.samples += n as u64;
         }
         // rates
         let now = Instant::now();
@@ -478,6 +493,13 @@ impl Worker {
             self.real_time_factor = (sim.time() - sim_time).max(0.0) / wall;
             self.rate_clock = (now, c, sim.time());
         }
+    }
+
+    /// Makes the next snapshot's velocity distribution and fit afresh
+    /// however recent the last (for scripts and tests that need the same
+    /// picture whatever the wall clock did).
+    pub fn refresh_distribution(&mut self) {
+        self.distribution = None;
     }
 
     /// The velocity distribution and its fit, remade at most every
@@ -578,12 +600,20 @@ impl Worker {
             sim.velocities_into(&mut s.gas.velocities);
         }
         // the hexatic order once, for the cluster measure and the colours
-        let structure = self.measure_clusters || self.color_mode == ColorMode::Structure;
+        self.snapshots_taken += 1;
+        let every = s
+            .gas
+            .positions
+            .len()
+            .div_ceil(CLUSTER_DISKS_PER_SNAPSHOT)
+            .max(1) as u64;
+        let clusters_due = self.measure_clusters && self.snapshots_taken % every == 0;
+        let structure = clusters_due || self.color_mode == ColorMode::Structure;
         if structure {
             let q6 = self
                 .hexatic
                 .compute(&s.gas.positions, s.gas.side, s.gas.diameter());
-            if self.measure_clusters {
+            if clusters_due {
                 let f = crystalline_fraction(q6);
                 self.crystalline = Some(f);
                 if self
