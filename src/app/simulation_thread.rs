@@ -607,7 +607,7 @@ impl Worker {
             .len()
             .div_ceil(CLUSTER_DISKS_PER_SNAPSHOT)
             .max(1) as u64;
-        let clusters_due = self.measure_clusters && self.snapshots_taken % every == 0;
+        let clusters_due = self.measure_clusters && self.snapshots_taken.is_multiple_of(every);
         let structure = clusters_due || self.color_mode == ColorMode::Structure;
         if structure {
             let q6 = self
