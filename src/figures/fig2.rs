@@ -56,6 +56,7 @@ impl Figure for Fig2 {
         );
         let mut by_delta = Curves::new();
         let mut points_json = Vec::new();
+        let mut flagged = Vec::new();
         for (p, records) in runs {
             let (delta, r) = (p.params.delta, p.params.r);
             let ratios: Vec<f64> = records
@@ -76,6 +77,9 @@ impl Figure for Fig2 {
             );
             points_json.push(json!({"delta": delta, "r": r, "runs": ratios.len(), "t_ratio": m, "t_ratio_err": e, "not_stationary": drifting}));
             by_delta.push(delta, (r, m, e));
+            if drifting > 0 {
+                flagged.push((r, m));
+            }
         }
         let mut series = Vec::new();
         for (k, (delta, pts)) in by_delta.0.iter().enumerate() {
@@ -96,6 +100,13 @@ impl Figure for Fig2 {
                     c,
                 ));
             }
+        }
+        if !flagged.is_empty() {
+            series.push(Series::rings(
+                "a run failed its stationarity test",
+                flagged,
+                COLORS[6],
+            ));
         }
         series.push(Series::line(
             "mean field (Eq. 4)",

@@ -123,14 +123,11 @@ pub(super) fn alpha_curves(
     let mut series = Vec::new();
     for (k, (n, pts)) in by_n.0.iter().enumerate() {
         let weighted = &weighted_by_n.0[k].1;
-        series.push(Series {
-            name: format!("N = {n} (count-weighted fit)"),
-            points: weighted.clone(),
-            errors: None,
-            line: false,
-            dashed: false,
-            color: COLORS[k + 3],
-        });
+        series.push(Series::markers(
+            format!("N = {n} (count-weighted fit)"),
+            weighted.clone(),
+            COLORS[k + 3],
+        ));
         series.push(Series::data(
             format!("N = {n} (unweighted fit)"),
             pts.iter().map(|p| (p.0, p.1)).collect(),

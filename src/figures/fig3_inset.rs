@@ -50,14 +50,7 @@ impl Figure for Fig3Inset {
         }
         let grid: Vec<f64> = (0..=320).map(|k| -8.0 + 0.05 * k as f64).collect();
         let series = vec![
-            Series {
-                line: false,
-                errors: None,
-                dashed: false,
-                name: "f(v_x), pooled runs".into(),
-                points: data,
-                color: COLORS[0],
-            },
+            Series::markers("f(v_x), pooled runs", data, COLORS[0]),
             Series::line(
                 format!("fit α = {}", paper_style(a.unweighted.0, a.unweighted.1)),
                 grid.iter()

@@ -31,6 +31,8 @@ pub struct Series {
     pub line: bool,
     /// Dashed line.
     pub dashed: bool,
+    /// Markers as rings around other markers (a flag on those points).
+    pub ring: bool,
     /// Colour.
     pub color: RGBColor,
 }
@@ -49,7 +51,24 @@ impl Series {
             errors: Some(errors),
             line: false,
             dashed: false,
+            ring: false,
             color,
+        }
+    }
+
+    /// Markers without error bars.
+    pub fn markers(name: impl Into<String>, points: Vec<(f64, f64)>, color: RGBColor) -> Self {
+        Series {
+            errors: None,
+            ..Series::data(name, points, Vec::new(), color)
+        }
+    }
+
+    /// Rings around the points `points` (a flag on another series' markers).
+    pub fn rings(name: impl Into<String>, points: Vec<(f64, f64)>, color: RGBColor) -> Self {
+        Series {
+            ring: true,
+            ..Series::markers(name, points, color)
         }
     }
 
@@ -61,6 +80,7 @@ impl Series {
             errors: None,
             line: true,
             dashed: false,
+            ring: false,
             color,
         }
     }
@@ -170,6 +190,13 @@ pub fn draw(path: &Path, chart: &Chart<'_>, series: &[Series]) -> Result<(), Str
                 .map_err(|e| e.to_string())?;
                 anno.label(&s.name)
                     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+            } else if s.ring {
+                let ring = ShapeStyle::from(&color).stroke_width(2);
+                let anno = c
+                    .draw_series(pts.iter().map(|&(x, y)| Circle::new((x, y), 8, ring)))
+                    .map_err(|e| e.to_string())?;
+                anno.label(&s.name)
+                    .legend(move |(x, y)| Circle::new((x + 10, y), 8, ring));
             } else {
                 let anno = c
                     .draw_series(
