@@ -13,6 +13,7 @@ use std::time::{Duration, Instant};
 use super::mailbox::Mailbox;
 use crate::analysis::fit::{StretchedExponential, Weighting, fit_stretched_exponential};
 use crate::analysis::histogram::Histogram;
+use crate::analysis::stationarity::{Stationarity, stationarity};
 use crate::analysis::structure::{HexaticOrder, crystalline_fraction};
 use crate::experiment::run::{equilibrate_and_switch_on, initial_simulation, resolved};
 use crate::physics::live::LiveField;
@@ -107,6 +108,10 @@ pub struct Snapshot {
     /// `(t, T)` at the last parameter change: the start of the mean-field
     /// solution the window draws.
     pub change: [f64; 2],
+    /// The stationarity test ([`stationarity`]) of T since the last change,
+    /// after 5 mean-field relaxation times; `None` before (or without a
+    /// steady state).
+    pub steady: Option<Stationarity>,
     /// The velocity distribution since the last change.
     pub distribution: Option<VelocityDistribution>,
     /// Running, paused or failed.
@@ -495,6 +500,19 @@ impl Worker {
         }
     }
 
+    /// The stationarity test of T over the history since the last change,
+    /// after the run protocol's floor of 5 mean-field relaxation times.
+    fn steady_since_change(&self) -> Option<Stationarity> {
+        let lambda = self.params.mean_field().relaxation_rate()?;
+        let from = self.change[0] + 5.0 / lambda;
+        let points = &self.history.points;
+        let start = points.partition_point(|p| p[0] < from);
+        let t: Vec<f64> = points[start..].iter().map(|p| p[1]).collect();
+        (t.len() >= crate::analysis::stationarity::MIN_SAMPLES)
+            .then(|| stationarity(&t))
+            .flatten()
+    }
+
     /// Makes the next snapshot's velocity distribution and fit afresh
     /// however recent the last (for scripts and tests that need the same
     /// picture whatever the wall clock did).
@@ -561,6 +579,7 @@ impl Worker {
             crystalline_fraction: None,
             clusters: Vec::new(),
             change: [0.0, 0.0],
+            steady: None,
             distribution: None,
             status: self.status.clone(),
             engine: EngineSettings {
@@ -645,6 +664,7 @@ impl Worker {
         s.crystalline_fraction = self.crystalline;
         s.clusters.clone_from(&self.clusters.points);
         s.change = self.change;
+        s.steady = self.steady_since_change();
         s.distribution = distribution;
         s.status.clone_from(&self.status);
         s.engine = EngineSettings::of(&sim.settings());
@@ -928,6 +948,34 @@ mod tests {
         );
         w.apply(Command::SetClusterMeasure(false));
         assert_eq!(w.snapshot().unwrap().crystalline_fraction, None);
+    }
+
+    #[test]
+    fn the_window_tests_the_steady_state_since_the_last_change() {
+        let mut w = Worker::new(small());
+        w.reset();
+        let steps = |w: &mut Worker, k: usize| {
+            for _ in 0..k {
+                w.apply(Command::Step);
+            }
+        };
+        // the floor is 5 mean-field relaxation times, 10 s for fig3
+        let floor = 5.0 / small().mean_field().relaxation_rate().unwrap();
+        assert!((5.0..20.0).contains(&floor), "{floor}");
+        steps(&mut w, 200);
+        assert_eq!(w.snapshot().unwrap().steady, None, "within the floor");
+        steps(&mut w, (floor * small().f_dr) as usize + 1000);
+        let s = w
+            .snapshot()
+            .unwrap()
+            .steady
+            .expect("tested after the floor");
+        assert!(s.samples >= 40, "{s:?}");
+        assert!(s.blocking.mean > 0.0);
+        // a change starts the wait again
+        w.apply(Command::SetLive(LiveField::Restitution, 0.8));
+        steps(&mut w, 10);
+        assert_eq!(w.snapshot().unwrap().steady, None);
     }
 
     #[test]

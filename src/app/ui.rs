@@ -832,8 +832,15 @@ impl Controls {
                         .crystalline_fraction
                         .map(|f| format!(" · crystalline {:.1}%", 100.0 * f))
                         .unwrap_or_default();
+                    // the run protocol's own test of T since the last change
+                    let steady = match &s.steady {
+                        None => " · relaxing".to_string(),
+                        Some(e) if e.stationary => format!(" · steady (drift z = {:.1})", e.drift_z),
+                        Some(e) if e.transient_unsettled => " · still relaxing".to_string(),
+                        Some(e) => format!(" · drifting (z = {:.1})", e.drift_z),
+                    };
                     ui.label(format!(
-                        "{prefix}{state} · t = {:.3} s · T = {:.3e} · {:.3e} collisions/s · real-time × {:.3} · {:.0} fps · TC {} ({tc:.2}%) · N = {}{crystal}",
+                        "{prefix}{state} · t = {:.3} s · T = {:.3e} · {:.3e} collisions/s · real-time × {:.3} · {:.0} fps · TC {} ({tc:.2}%) · N = {}{crystal}{steady}",
                         s.gas.time,
                         s.temperature,
                         s.collisions_per_s,
