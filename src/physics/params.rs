@@ -400,7 +400,9 @@ pub const PRESETS: &[Preset] = &[
         delta: 1.0,
         h_dr: 1.0,
         f_dr: 133.0,
-        t_end: 40.0,
+        // long enough for the δ = 1 gas's slow fluctuations: shorter runs
+        // fall short of the steady temperature (docs/results.md)
+        t_end: 400.0,
     },
     Preset {
         name: "homogeneous",
