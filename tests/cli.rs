@@ -259,3 +259,39 @@ fn bench_repeats_report_the_fastest_and_the_median_of_the_same_events() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--repeat"), "{}", stderr(&o));
 }
+
+#[test]
+fn without_a_display_what_only_the_window_makes_is_refused_not_dropped() {
+    let dir = scratch("no-display");
+    let gif = dir.join("r.gif");
+    let o = Command::new(env!("CARGO_BIN_EXE_granular-gas"))
+        .args([
+            "--preset",
+            "homogeneous",
+            "--frames",
+            "5",
+            "--compare",
+            "same",
+        ])
+        .args(["--record", gif.to_str().unwrap()])
+        .env_remove("DISPLAY")
+        .env_remove("WAYLAND_DISPLAY")
+        .env_remove("WAYLAND_SOCKET")
+        .current_dir(&dir)
+        .output()
+        .expect("the binary runs");
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+    let e = stderr(&o);
+    assert!(e.contains("--record, --compare need the window"), "{e}");
+    assert!(!gif.exists() && !dir.join("r.gif.part").exists());
+    // a bad recording name or rate is refused before anything opens
+    let bad = granular_gas(&["--record", "r.png", "--frames", "1"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(stderr(&bad).contains("FILE.gif"), "{}", stderr(&bad));
+    let bad = granular_gas(&["--record-fps", "100", "--frames", "1"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(stderr(&bad).contains("0.1 to 50"), "{}", stderr(&bad));
+    let bad = granular_gas(&["--compare", "fig9", "--frames", "1"]);
+    assert_eq!(bad.status.code(), Some(2));
+    assert!(stderr(&bad).contains("the presets are"), "{}", stderr(&bad));
+}

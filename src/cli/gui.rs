@@ -190,6 +190,27 @@ pub fn gui(a: &GuiArgs) -> Result<(), Failure> {
                 .next()
                 .unwrap_or(&why)
                 .trim_end_matches('.');
+            // what only a window can make is refused, not dropped
+            let needs_window: Vec<&str> = [
+                (a.record.is_some(), "--record"),
+                (a.screenshot.is_some(), "--screenshot"),
+                (a.compare.is_some(), "--compare"),
+            ]
+            .into_iter()
+            .filter_map(|(given, flag)| given.then_some(flag))
+            .collect();
+            if !needs_window.is_empty() {
+                let verb = if needs_window.len() == 1 {
+                    "needs"
+                } else {
+                    "need"
+                };
+                return Err(Failure::Input(format!(
+                    "no display ({why}): {} {verb} the window; run under a virtual display \
+                     (xvfb-run granular-gas ...) or use `granular-gas snapshot`",
+                    needs_window.join(", ")
+                )));
+            }
             eprintln!("no display ({why}): rendering a headless snapshot instead");
             let out = super::progress::run_with_progress(&params)?;
             let gpu = Gpu::headless().map_err(|e| Failure::Input(e.to_string()))?;
