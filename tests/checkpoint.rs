@@ -292,18 +292,8 @@ print(json.dumps({
 }))
 "#;
     // tests/run.sh installs ASE into the project-local target/python.
-    let local = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .parent()
-        .expect("the target directory")
-        .join("python");
-    let mut python_path = std::ffi::OsString::from(&local);
-    if let Some(outer) = std::env::var_os("PYTHONPATH") {
-        python_path.push(":");
-        python_path.push(outer);
-    }
-    let out = Command::new("python3")
+    let out = common::python3()
         .args(["-c", script, s(&xyz)])
-        .env("PYTHONPATH", python_path)
         .output()
         .expect("python3 runs");
     assert!(

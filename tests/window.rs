@@ -3,6 +3,8 @@
 //! the window showed and exits 0. Needs `Xvfb` (Debian package `xvfb`,
 //! which `tests/run.sh` installs); without it the test fails and says so.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -99,6 +101,13 @@ fn xvfb() -> Xvfb {
 /// searching for a free display at once could pick the same one.
 static ONE_WINDOW: std::sync::Mutex<()> = std::sync::Mutex::new(());
 
+/// The app, on the display of `x` (never Wayland).
+fn app_on(x: &Xvfb) -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_granular-gas"));
+    c.env("DISPLAY", &x.display).env_remove("WAYLAND_DISPLAY");
+    c
+}
+
 fn scratch(name: &str) -> PathBuf {
     let dir =
         std::env::temp_dir().join(format!("granular-gas-window-{name}-{}", std::process::id()));
@@ -113,7 +122,7 @@ fn the_window_draws_disks_and_panel_applies_a_live_change_and_saves_a_screenshot
     let x = xvfb();
     let dir = scratch("shot");
     let shot = dir.join("window.png");
-    let out = Command::new(env!("CARGO_BIN_EXE_granular-gas"))
+    let out = app_on(&x)
         .args([
             "--preset",
             "fig3",
@@ -126,8 +135,6 @@ fn the_window_draws_disks_and_panel_applies_a_live_change_and_saves_a_screenshot
             "--live",
             "delta=0.5",
         ])
-        .env("DISPLAY", &x.display)
-        .env_remove("WAYLAND_DISPLAY")
         .output()
         .expect("the binary runs");
     let stderr = String::from_utf8_lossy(&out.stderr);
@@ -208,12 +215,10 @@ fn the_compare_view_shows_two_gases_measures_their_clusters_and_records_a_gif() 
     let x = xvfb();
     let dir = scratch("compare");
     let (shot, gif) = (dir.join("compare.png"), dir.join("compare.gif"));
-    let out = Command::new(env!("CARGO_BIN_EXE_granular-gas"))
+    let out = app_on(&x)
         .args(["--preset", "fig3", "--compare", "same", "--frames", "60"])
         .args(["--screenshot", shot.to_str().unwrap()])
         .args(["--record", gif.to_str().unwrap(), "--record-fps", "20"])
-        .env("DISPLAY", &x.display)
-        .env_remove("WAYLAND_DISPLAY")
         .output()
         .expect("the binary runs");
     let stderr = String::from_utf8_lossy(&out.stderr);
@@ -285,17 +290,12 @@ fn the_compare_view_shows_two_gases_measures_their_clusters_and_records_a_gif() 
         decoded += 1;
     }
     assert_eq!(decoded, frames);
-    let local = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .parent()
-        .expect("the target directory")
-        .join("python");
-    let pil = Command::new("python3")
+    let pil = common::python3()
         .args([
             "-c",
             "import sys\ntry:\n    from PIL import Image\nexcept ImportError:\n    sys.exit('Pillow is missing: tests/run.sh installs it into target/python')\nim = Image.open(sys.argv[1])\nprint(im.format, im.n_frames, im.size[0], im.size[1], im.info.get('loop'))",
             gif.to_str().unwrap(),
         ])
-        .env("PYTHONPATH", &local)
         .output()
         .expect("python3 runs");
     assert!(

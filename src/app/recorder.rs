@@ -23,6 +23,18 @@ const QUEUE: usize = 4;
 /// stored exactly.
 const QUANTISER_SPEED: i32 = 10;
 
+/// Checks a recording rate, frames per second of wall time: 0.1 to 50 (a
+/// GIF counts time in hundredths of a second).
+pub fn check_rate(fps: f64) -> Result<(), String> {
+    if fps.is_finite() && (0.1..=50.0).contains(&fps) {
+        Ok(())
+    } else {
+        Err(format!(
+            "recording rate {fps} frames/s: allowed 0.1 to 50 (a GIF counts time in hundredths of a second)"
+        ))
+    }
+}
+
 /// An animated GIF being written.
 pub struct Recorder {
     path: PathBuf,
@@ -50,11 +62,7 @@ impl Recorder {
     /// time (the GIF plays at that rate, so it runs as fast as the window
     /// did).
     pub fn start(path: &Path, fps: f64) -> Result<Recorder, String> {
-        if !(fps.is_finite() && (0.1..=50.0).contains(&fps)) {
-            return Err(format!(
-                "recording rate {fps} frames/s: allowed 0.1 to 50 (a GIF counts time in hundredths of a second)"
-            ));
-        }
+        check_rate(fps)?;
         let mut name = path.as_os_str().to_owned();
         name.push(".part");
         let part = PathBuf::from(name);

@@ -95,7 +95,7 @@ const PLOT_WINDOWS: [(Option<f64>, &str); 4] = [
 ];
 
 /// Speed choices: simulated seconds per wall second.
-pub const SPEEDS: [(Option<f64>, &str); 6] = [
+const SPEEDS: [(Option<f64>, &str); 6] = [
     (None, "as fast as possible"),
     (Some(0.1), "0.1 × real time"),
     (Some(0.3), "0.3 × real time"),
@@ -103,6 +103,12 @@ pub const SPEEDS: [(Option<f64>, &str); 6] = [
     (Some(3.0), "3 × real time"),
     (Some(10.0), "10 × real time"),
 ];
+
+/// The index in [`SPEEDS`] of the speed `x` (simulated seconds per wall
+/// second), if it is one of them.
+pub fn speed_choice(x: f64) -> Option<usize> {
+    SPEEDS.iter().position(|(v, _)| *v == Some(x))
+}
 
 /// What the controls hold between frames.
 pub struct Controls {
@@ -273,7 +279,7 @@ impl Controls {
     /// Chooses the speed `x` (simulated seconds per wall second, one of
     /// [`SPEEDS`]) and queues it for every side; `false` if `x` is not one.
     pub fn set_speed(&mut self, x: f64) -> bool {
-        match SPEEDS.iter().position(|(v, _)| *v == Some(x)) {
+        match speed_choice(x) {
             Some(k) => {
                 self.speed = k;
                 self.send_to_all(Command::SetSpeed(Some(x)));

@@ -307,13 +307,14 @@ pub fn run_window(options: WindowOptions) -> Result<WindowReport, WindowError> {
         );
         app.recording = Some(done);
     }
-    let latest = app.sides[0].latest.as_ref();
-    let sides = app
+    let sides: Vec<SideReport> = app
         .sides
         .iter()
         .enumerate()
         .map(|(k, s)| s.report(k, &app.controls))
         .collect();
+    // the fields of the first side, at the top for scripts of one gas
+    let first = sides[0].clone();
     Ok(WindowReport {
         frames: app.frames,
         wall_s,
@@ -324,15 +325,12 @@ pub fn run_window(options: WindowOptions) -> Result<WindowReport, WindowError> {
             .map(|g| g.adapter.clone())
             .unwrap_or_default(),
         screenshot: app.screenshot_written.clone(),
-        time: latest.map_or(0.0, |s| s.gas.time),
-        temperature: latest.map_or(f64::NAN, |s| s.temperature),
-        real_time_factor: latest.map_or(0.0, |s| s.real_time_factor),
-        collisions_per_s: latest.map_or(0.0, |s| s.collisions_per_s),
-        engine: latest.map(|s| s.engine),
-        failure: latest.and_then(|s| match &s.status {
-            Status::Failed(m) => Some(m.clone()),
-            _ => None,
-        }),
+        time: first.time,
+        temperature: first.temperature,
+        real_time_factor: first.real_time_factor,
+        collisions_per_s: first.collisions_per_s,
+        engine: first.engine,
+        failure: first.failure,
         sides,
         recording: app.recording.take(),
     })

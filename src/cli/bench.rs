@@ -290,6 +290,7 @@ fn measure(scene: &Scene, target: u64) -> Result<SceneResult, Failure> {
     let clock = Instant::now();
     advance_collisions(&mut sim, target).map_err(|e| fail(e.into()))?;
     let wall_s = clock.elapsed().as_secs_f64();
+    let rss = peak_rss();
     let events = (sim.tallies() - start).counts;
     let collisions = events.collisions;
     let c = collisions.max(1) as f64;
@@ -307,8 +308,8 @@ fn measure(scene: &Scene, target: u64) -> Result<SceneResult, Failure> {
         repeats: 1,
         ns_per_collision_median: wall_s * 1e9 / c,
         setup_s,
-        peak_rss_bytes: peak_rss(),
-        peak_rss_per_disk: peak_rss() as f64 / params.n as f64,
+        peak_rss_bytes: rss,
+        peak_rss_per_disk: rss as f64 / params.n as f64,
         growth: None,
         events,
         pipeline: None,

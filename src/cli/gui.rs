@@ -144,18 +144,14 @@ pub fn gui(a: &GuiArgs) -> Result<(), Failure> {
         files::check_writable(p)?;
     }
     if let Some(x) = a.speed
-        && !crate::app::ui::SPEEDS.iter().any(|(v, _)| *v == Some(x))
+        && crate::app::ui::speed_choice(x).is_none()
     {
         return Err(Failure::Input(format!(
             "--speed {x}: simulated seconds per wall second, one of 0.1, 0.3, 1, 3 and 10 (leave it out for as fast as possible)"
         )));
     }
-    if !(a.record_fps.is_finite() && (0.1..=50.0).contains(&a.record_fps)) {
-        return Err(Failure::Input(format!(
-            "--record-fps {}: allowed 0.1 to 50 frames per second",
-            a.record_fps
-        )));
-    }
+    crate::app::recorder::check_rate(a.record_fps)
+        .map_err(|e| Failure::Input(format!("--record-fps: {e}")))?;
     let color_mode: ColorMode = a.color.map_or(ColorMode::Uniform, Into::into);
     let options = WindowOptions {
         params: params.clone(),

@@ -35,3 +35,20 @@ pub fn t_mf(p: &Params) -> f64 {
     let a = (1.0 - p.r * p.r) / 4.0;
     (p.h_dr / (g_r(p) * a)).powf(2.0 / (3.0 - 2.0 * p.delta))
 }
+
+/// `python3` with the project-local `target/python` (where tests/run.sh
+/// installs ASE and Pillow) ahead of any outer `PYTHONPATH`.
+pub fn python3() -> std::process::Command {
+    let local = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .parent()
+        .expect("the target directory")
+        .join("python");
+    let mut path = std::ffi::OsString::from(&local);
+    if let Some(outer) = std::env::var_os("PYTHONPATH") {
+        path.push(":");
+        path.push(outer);
+    }
+    let mut c = std::process::Command::new("python3");
+    c.env("PYTHONPATH", path);
+    c
+}
