@@ -1,8 +1,11 @@
 //! Statistics on plain numbers, with no knowledge of the simulation:
 //! block-averaged errors, histograms and moments, goodness-of-fit tests,
-//! and the local structure of point configurations.
+//! the local structure of point configurations, their clusters, and time
+//! autocorrelations.
 
 pub mod blocking;
+pub mod clusters;
+pub mod correlation;
 pub mod fit;
 pub mod goodness;
 pub mod histogram;

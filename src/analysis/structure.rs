@@ -31,17 +31,12 @@ pub fn local_hexatic_order(positions: &[[f64; 2]], side: f64, sigma: f64) -> Vec
 ///
 /// No trigonometry: `exp(6iθ)` of a bond `(dx, dy)` of length `r` is
 /// `((dx + i dy)/r)⁶`, three complex squarings and cubings of the bond
-/// divided by `r⁶`. Each bond is visited once, over a half stencil of
-/// cells, and counts for both its disks: the reverse bond has the angle
-/// `θ + π`, and `6π` is a whole turn.
+/// divided by `r⁶`. Each bond is visited once (see
+/// [`CellList::for_each_close_pair`]) and counts for both its disks: the
+/// reverse bond has the angle `θ + π`, and `6π` is a whole turn.
 #[derive(Clone, Debug, Default)]
 pub struct HexaticOrder {
-    /// First member of each cell in `order` (one more entry than cells).
-    start: Vec<u32>,
-    /// Disk indices sorted by cell.
-    order: Vec<u32>,
-    /// Each disk's cell.
-    cell: Vec<u32>,
+    cells: CellList,
     /// Σ exp(6iθ) of each disk's bonds, as (re, im).
     sum: Vec<[f64; 2]>,
     /// q6 of each disk.
@@ -58,49 +53,110 @@ impl HexaticOrder {
     pub fn compute(&mut self, positions: &[[f64; 2]], side: f64, sigma: f64) -> &[f64] {
         let n = positions.len();
         let cutoff = NEIGHBOUR_CUTOFF * sigma;
-        let cells = ((side / cutoff).floor() as usize).max(1);
         self.sum.clear();
         self.sum.resize(n, [0.0; 2]);
+        let sum = &mut self.sum;
+        self.cells
+            .for_each_close_pair(positions, side, cutoff, |i, k, dx, dy| {
+                let r2 = dx * dx + dy * dy;
+                // (dx + i dy)² and then its cube: (dx + i dy)⁶, over r⁶.
+                let (a, b) = (dx * dx - dy * dy, 2.0 * dx * dy);
+                let (a2, b2) = (a * a - b * b, 2.0 * a * b);
+                let (re, im) = (a2 * a - b2 * b, a2 * b + b2 * a);
+                let r6 = r2 * r2 * r2;
+                for j in [i, k] {
+                    let s = &mut sum[j as usize];
+                    s[0] += re / r6;
+                    s[1] += im / r6;
+                }
+            });
+        self.q6.clear();
+        self.q6
+            .extend(self.sum.iter().map(|s| (s[0].hypot(s[1]) / 6.0).min(1.0)));
+        &self.q6
+    }
+}
+
+/// Disks sorted into the cells of a periodic square box, to visit every
+/// pair closer than a cutoff once in O(N); its memory is kept between
+/// calls.
+#[derive(Clone, Debug, Default)]
+pub struct CellList {
+    /// First member of each cell in `order` (one more entry than cells).
+    start: Vec<u32>,
+    /// Disk indices sorted by cell.
+    order: Vec<u32>,
+    /// Each disk's cell.
+    cell: Vec<u32>,
+}
+
+impl CellList {
+    /// Calls `visit(i, k, dx, dy)` once for every pair of disks
+    /// (each once, in no particular order) closer than `cutoff` in the periodic box of
+    /// side `side`, with `(dx, dy)` the nearest image of `k` seen from `i`.
+    /// Coincident disks (distance 0) are no pair.
+    pub fn for_each_close_pair(
+        &mut self,
+        positions: &[[f64; 2]],
+        side: f64,
+        cutoff: f64,
+        mut visit: impl FnMut(u32, u32, f64, f64),
+    ) {
+        let n = positions.len();
+        let cells = ((side / cutoff).floor() as usize).max(1);
+        let mut bond = |i: u32, k: u32| {
+            let (p, q) = (positions[i as usize], positions[k as usize]);
+            // The nearest image; `round` would be a library call.
+            let half = 0.5 * side;
+            let near = |d: f64| {
+                if d.abs() > half {
+                    d - side * (d / side).round()
+                } else {
+                    d
+                }
+            };
+            let (dx, dy) = (near(q[0] - p[0]), near(q[1] - p[1]));
+            let r2 = dx * dx + dy * dy;
+            if r2 < cutoff * cutoff && r2 != 0.0 {
+                visit(i, k, dx, dy);
+            }
+        };
         if cells < 3 {
             // A box under three cells wide: the 3×3 neighbourhood would
             // hold a cell twice, so every pair is looked at (a handful of
             // disks).
             for i in 0..n as u32 {
                 for k in i + 1..n as u32 {
-                    Self::add_bond(&mut self.sum, positions, i, k, side, cutoff);
+                    bond(i, k);
                 }
             }
-        } else {
-            self.sort_into_cells(positions, side, cells);
-            const HALF: [(usize, usize); 4] = [(1, 0), (1, 1), (0, 1), (usize::MAX, 1)];
-            let (start, order, sum) = (&self.start, &self.order, &mut self.sum);
-            let members = |c: usize| &order[start[c] as usize..start[c + 1] as usize];
-            for cy in 0..cells {
-                for cx in 0..cells {
-                    let own = members(cy * cells + cx);
-                    for (a, &i) in own.iter().enumerate() {
-                        for &k in &own[a + 1..] {
-                            Self::add_bond(sum, positions, i, k, side, cutoff);
-                        }
+            return;
+        }
+        self.sort_into_cells(positions, side, cells);
+        const HALF: [(usize, usize); 4] = [(1, 0), (1, 1), (0, 1), (usize::MAX, 1)];
+        let (start, order) = (&self.start, &self.order);
+        let members = |c: usize| &order[start[c] as usize..start[c + 1] as usize];
+        for cy in 0..cells {
+            for cx in 0..cells {
+                let own = members(cy * cells + cx);
+                for (a, &i) in own.iter().enumerate() {
+                    for &k in &own[a + 1..] {
+                        bond(i, k);
                     }
-                    // The four cells right, upper right, up and upper left
-                    // (the column left of 0 is the last one).
-                    for (ox, oy) in HALF {
-                        let nx = (cx + cells).wrapping_add(ox) % cells;
-                        let ny = (cy + oy) % cells;
-                        for &i in own {
-                            for &k in members(ny * cells + nx) {
-                                Self::add_bond(sum, positions, i, k, side, cutoff);
-                            }
+                }
+                // The four cells right, upper right, up and upper left
+                // (the column left of 0 is the last one).
+                for (ox, oy) in HALF {
+                    let nx = (cx + cells).wrapping_add(ox) % cells;
+                    let ny = (cy + oy) % cells;
+                    for &i in own {
+                        for &k in members(ny * cells + nx) {
+                            bond(i, k);
                         }
                     }
                 }
             }
         }
-        self.q6.clear();
-        self.q6
-            .extend(self.sum.iter().map(|s| (s[0].hypot(s[1]) / 6.0).min(1.0)));
-        &self.q6
     }
 
     /// Counting sort of the disks into `cells × cells` cells.
@@ -132,45 +188,6 @@ impl HexaticOrder {
         for (i, &c) in self.cell.iter().enumerate().rev() {
             end[c as usize] -= 1;
             self.order[end[c as usize] as usize] = i as u32;
-        }
-    }
-
-    /// Adds `exp(6iθ)` of the bond between disks `i` and `k` to both disks'
-    /// sums if they are closer than `cutoff` (minimum image in the periodic
-    /// box of side `side`).
-    #[inline]
-    fn add_bond(
-        sum: &mut [[f64; 2]],
-        positions: &[[f64; 2]],
-        i: u32,
-        k: u32,
-        side: f64,
-        cutoff: f64,
-    ) {
-        let (p, q) = (positions[i as usize], positions[k as usize]);
-        // The nearest image; `round` would be a library call.
-        let half = 0.5 * side;
-        let near = |d: f64| {
-            if d.abs() > half {
-                d - side * (d / side).round()
-            } else {
-                d
-            }
-        };
-        let (dx, dy) = (near(q[0] - p[0]), near(q[1] - p[1]));
-        let r2 = dx * dx + dy * dy;
-        if r2 >= cutoff * cutoff || r2 == 0.0 {
-            return;
-        }
-        // (dx + i dy)² and then its cube: (dx + i dy)⁶, over r⁶.
-        let (a, b) = (dx * dx - dy * dy, 2.0 * dx * dy);
-        let (a2, b2) = (a * a - b * b, 2.0 * a * b);
-        let (re, im) = (a2 * a - b2 * b, a2 * b + b2 * a);
-        let r6 = r2 * r2 * r2;
-        for j in [i, k] {
-            let s = &mut sum[j as usize];
-            s[0] += re / r6;
-            s[1] += im / r6;
         }
     }
 }
