@@ -149,7 +149,7 @@ pub fn initial_state(params: &Params) -> Result<InitialState, RunError> {
 pub fn initial_simulation(params: &Params) -> Result<(Simulation, Lattice), RunError> {
     let s = initial_state(params)?;
     Ok((
-        Simulation::new(s.geometry, &s.positions, &s.velocities, s.rng),
+        Simulation::from_vecs(s.geometry, s.positions, s.velocities, s.rng),
         s.lattice,
     ))
 }

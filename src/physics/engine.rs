@@ -54,7 +54,6 @@
 //! collision rate allows) end [`Simulation::advance_to`] with an
 //! [`EngineError`].
 
-use rand::SeedableRng;
 use rand_pcg::Pcg64Mcg;
 use thiserror::Error;
 
@@ -62,11 +61,10 @@ use super::cells::CellGrid;
 use super::contact::{collide, select, tc_model_is_elastic};
 use super::disk::{Disk, Geometry};
 use super::driving::Driving;
-use super::neighbours::{self, Gas, MAX_CANDIDATES, Mover, Prediction, Scratch};
+use super::neighbours::{self, Gas, Mover, Prediction, Scratch};
 use super::queue::{EventQueue, Payload};
 use super::settings::Settings;
 use super::tallies::Tallies;
-use super::theory::MeanField;
 
 /// Events the collapse detector looks back over.
 const COLLAPSE_WINDOW: u64 = 100_000;
@@ -185,120 +183,6 @@ macro_rules! gas {
 }
 
 impl Simulation {
-    /// A simulation of disks at `positions` (m, inside the box) with
-    /// `velocities` (m/s) at time 0, elastic and undriven until told
-    /// otherwise. `rng` drives the kicks.
-    ///
-    /// Panics if the slices differ in length, fewer than two disks are given
-    /// or the box is under three diameters wide ([`Params::validate`]
-    /// rejects such input first).
-    ///
-    /// [`Params::validate`]: super::params::Params::validate
-    pub fn new(
-        geometry: Geometry,
-        positions: &[[f64; 2]],
-        velocities: &[[f64; 2]],
-        rng: Pcg64Mcg,
-    ) -> Self {
-        assert_eq!(positions.len(), velocities.len());
-        let n = positions.len();
-        assert!(n >= 2, "need at least two disks");
-        let sigma = 2.0 * geometry.radius;
-        let mut cells = CellGrid::new(geometry.side, sigma);
-        // Only a box over 65535 diameters wide has wider cells, and its grid
-        // of 4 × 10⁹ cells does not fit in memory anyway.
-        assert!(
-            9 * cells.capacity() <= MAX_CANDIDATES,
-            "cells of {} m hold up to {} disks, more than the {MAX_CANDIDATES} candidates of a \
-             prediction allow",
-            cells.cell_side(),
-            cells.capacity()
-        );
-        let disks: Vec<Disk> = positions
-            .iter()
-            .zip(velocities)
-            .enumerate()
-            .map(|(i, (p, v))| {
-                // Into [0, L): `rem_euclid` of a tiny negative number rounds
-                // to L itself, which would put the disk on the far edge of
-                // cell 0.
-                let wrap = |x: f64| {
-                    let w = x.rem_euclid(geometry.side);
-                    if w < geometry.side { w } else { 0.0 }
-                };
-                let pos = [wrap(p[0]), wrap(p[1])];
-                let (cx, cy) = cells.locate(pos[0], pos[1]);
-                let slot = cells.insert(cells.index(cx, cy), i as u32);
-                Disk {
-                    pos,
-                    vel: *v,
-                    t: 0.0,
-                    last_collision: f64::NEG_INFINITY,
-                    events: 0,
-                    cell: [cx as u16, cy as u16],
-                    crossing_axis: 0,
-                    slot,
-                }
-            })
-            .collect();
-        let nu = n as f64 * std::f64::consts::PI * geometry.radius * geometry.radius
-            / (geometry.side * geometry.side);
-        let enskog_coefficient =
-            MeanField::new(nu, geometry.radius, geometry.v_r, 1.0, 0.0, 0.0).g_r / 2.0;
-        let mut sim = Simulation {
-            geometry,
-            sigma2: sigma * sigma,
-            cells,
-            queue: EventQueue::default(),
-            restitution: 1.0,
-            t_c: 0.0,
-            driving: None,
-            kick_origin: 0.0,
-            kicks_since_origin: 0,
-            next_kick: f64::INFINITY,
-            time: 0.0,
-            rng,
-            kinetic: 0.0,
-            energy_clock: 0.0,
-            tallies: Tallies::default(),
-            runaway_limit: f64::INFINITY,
-            enskog_coefficient,
-            watch_events: 0,
-            watch_start: 0.0,
-            kick_buffer: Vec::new(),
-            identity: (0..n as u32).collect(),
-            storage: (0..n as u32).collect(),
-            reorder_at: if n >= REORDER_MIN_DISKS {
-                REORDER_COLLISIONS_PER_DISK * n as u64
-            } else {
-                u64::MAX
-            },
-            scratch: Box::default(),
-            pending: Default::default(),
-            disks,
-        };
-        sim.kinetic = sim.kinetic_energy();
-        sim.predict_all();
-        sim
-    }
-
-    /// A simulation seeded from an integer (convenience for tests and tools).
-    pub fn with_seed(
-        geometry: Geometry,
-        positions: &[[f64; 2]],
-        velocities: &[[f64; 2]],
-        seed: u64,
-    ) -> Self {
-        Self::new(
-            geometry,
-            positions,
-            velocities,
-            Pcg64Mcg::seed_from_u64(seed),
-        )
-    }
-
-    // ----- settings -------------------------------------------------------
-
     /// Applies `settings`, the one way to change them: the restitution and
     /// the TC model from the next collision on, the driving (the next kick
     /// one period from now, unless a driving of the same period was on,
@@ -790,6 +674,7 @@ fn prefetch<T>(p: *const T) {
     let _ = p;
 }
 
+mod build;
 mod observe;
 #[cfg(test)]
 mod tests;

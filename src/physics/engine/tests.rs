@@ -3,6 +3,7 @@
 
 use super::*;
 use crate::physics::EventCounts;
+use rand::SeedableRng;
 
 /// A box 10 m wide for disks of radius 0.5 m and mass 1 kg (cells of
 /// 10/9 m).
