@@ -47,9 +47,13 @@ fn num(v: f64) -> String {
 
 /// The columns of `tradeoff.csv`.
 pub const CSV_HEADER: &str = "scene,method,setting,cost_s_per_sim_s,cost_s_per_sample,error_t_eq,\
-error_shape,error_t_eq_err,error_shape_err,t_eq,t_eq_err,kurtosis,wall_s,sim_s,status";
+error_shape,error_t_eq_err,error_shape_err,t_eq,t_eq_err,kurtosis,wall_s,sim_s,transient_s,stationary,status";
 
 fn csv_line(r: &Row) -> String {
+    let (transient, stationary) = match r.measurement {
+        Some(m) => (num(m.transient_s), m.stationary.to_string()),
+        None => ("nan".into(), String::new()),
+    };
     let (cost, per_sample, t_eq, t_eq_err, kurt, wall, sim) = match r.measurement {
         Some(m) => (
             m.cost_per_sim_s(),
@@ -86,6 +90,8 @@ fn csv_line(r: &Row) -> String {
         num(kurt),
         num(wall),
         num(sim),
+        transient,
+        stationary,
         field(&r.status),
     ]
     .join(",")
@@ -95,10 +101,11 @@ fn print_scene(s: &SceneResult) {
     let r = &s.reference;
     println!("\n{}", s.scene.title());
     println!(
-        "  reference (event-driven, t_c = {:e} s, {} seeds, {:.1} s): T_eq = {:.5e} ± {:.1e}, \
-         kurtosis = {:.3} ± {:.3}; T_mf = {:.5e}",
+        "  reference (event-driven, t_c = {:e} s, {} seeds, {} judged stationary, {:.1} s): \
+         T_eq = {:.5e} ± {:.1e}, kurtosis = {:.3} ± {:.3}; T_mf = {:.5e}",
         tradeoff::REFERENCE_T_C,
         r.runs,
+        r.stationary_runs,
         r.wall_s,
         r.t_eq,
         r.t_eq_err,

@@ -230,6 +230,27 @@ pub struct WindowAverages<T> {
     pub evidence: Option<Stationarity>,
 }
 
+impl<T> WindowAverages<T> {
+    /// The evidence that the window was steady, in seconds, for a run
+    /// sampled every `sample_interval` s (None without a steady state).
+    pub fn steady_state(&self, sample_interval: f64) -> Option<SteadyStateEvidence> {
+        self.evidence.map(|e| {
+            let floor = self.window.start;
+            SteadyStateEvidence {
+                transient_s: floor + e.transient_samples as f64 * sample_interval,
+                transient_floor_s: floor,
+                samples: e.samples,
+                drift: e.drift,
+                drift_err: e.drift_err,
+                drift_z: e.drift_z,
+                t_eq_err_statistical: e.blocking.std_error,
+                transient_unsettled: e.transient_unsettled,
+                stationary: e.stationary,
+            }
+        })
+    }
+}
+
 impl<D: Dynamics> RunState<D> {
     /// The window's averages: the block-averaged interval temperatures
     /// (Flyvbjerg-Petersen), the time-averaged temperature `∫E dt / (Δt N
@@ -335,21 +356,7 @@ impl RunState<Simulation> {
             tc_activations: after_on.counts.tc_activations,
             max_overlap: end.max_overlap / (2.0 * params.a),
             window: avg.window,
-            steady_state: avg.evidence.map(|e| {
-                let dt = params.sample_interval();
-                let floor = avg.window.start;
-                SteadyStateEvidence {
-                    transient_s: floor + e.transient_samples as f64 * dt,
-                    transient_floor_s: floor,
-                    samples: e.samples,
-                    drift: e.drift,
-                    drift_err: e.drift_err,
-                    drift_z: e.drift_z,
-                    t_eq_err_statistical: e.blocking.std_error,
-                    transient_unsettled: e.transient_unsettled,
-                    stationary: e.stationary,
-                }
-            }),
+            steady_state: avg.steady_state(params.sample_interval()),
             events: after_on.counts,
             energy,
             momentum_relative: if thermal > 0.0 {

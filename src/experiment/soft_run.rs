@@ -11,10 +11,12 @@ use thiserror::Error;
 
 use crate::analysis::blocking::BlockEstimate;
 use crate::analysis::histogram::MomentSummary;
+use crate::analysis::stationarity::Stationarity;
 use crate::physics::initial::InitError;
 use crate::physics::params::{ParamError, Params};
 use crate::physics::soft_disks::{SoftDisks, SoftError, SpringDashpot};
 
+use super::report::SteadyStateEvidence;
 use super::run::{RunError, RunState, initial_state, resolved};
 
 /// How the soft disks are integrated.
@@ -68,6 +70,11 @@ pub struct SoftReport {
     /// Block-averaging estimate of the steady-state temperature (interval
     /// averages of the kinetic temperature over the window).
     pub blocking: Option<BlockEstimate>,
+    /// The window's own stationarity test (MSER transient, drift); its
+    /// mean and error are `T_eq`'s, as in [`super::report::Report`].
+    pub evidence: Option<Stationarity>,
+    /// The same in seconds, as `run --json` reports it.
+    pub steady_state: Option<SteadyStateEvidence>,
     /// Start of the window, s after switch-on.
     pub window_start: f64,
     /// Temperature samples in the window.
@@ -111,6 +118,7 @@ pub fn run_soft(params: &Params, settings: SoftSettings) -> Result<SoftReport, S
     run.drive(&mut [], &mut |_| {})
         .map_err(SoftRunError::from_run)?;
     let avg = run.window_averages();
+    let sample_interval = run.params.sample_interval();
     let energy = run.energy_since_switch_on();
     let after_on = run.sim.tallies() - run.on;
     let params = run.params.clone();
@@ -118,6 +126,8 @@ pub fn run_soft(params: &Params, settings: SoftSettings) -> Result<SoftReport, S
         dt: run.sim.dt(),
         wall_s: run.wall_s,
         blocking: avg.window.blocking,
+        evidence: avg.evidence,
+        steady_state: avg.steady_state(sample_interval),
         samples: avg.window.samples,
         window_start: avg.window.start,
         vx: run.moments.summary(),

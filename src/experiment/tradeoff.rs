@@ -131,6 +131,11 @@ pub struct Measurement {
     pub independent_samples: f64,
     /// Kurtosis of `v_x`.
     pub kurtosis: f64,
+    /// The transient discarded before `T_eq` (MSER over the window, the
+    /// fixed transient its floor), s after switch-on.
+    pub transient_s: f64,
+    /// Whether the window passed its own stationarity test.
+    pub stationary: bool,
 }
 
 impl Measurement {
@@ -161,6 +166,8 @@ pub struct Reference {
     pub t_mf: f64,
     /// Seeds.
     pub runs: u64,
+    /// Seeds whose window passed its own stationarity test.
+    pub stationary_runs: u64,
     /// Wall seconds spent on it.
     pub wall_s: f64,
 }
@@ -217,14 +224,17 @@ fn event_driven(p: &Params) -> Result<Measurement, RunError> {
     let out = run(p, &mut |_| {})?;
     let r = out.report;
     let b = r.window.blocking.expect("the window holds samples");
+    let e = r.steady_state.expect("the scenes have a steady state");
     Ok(Measurement {
         wall_s: r.wall_s,
         sim_s: r.params.equilibration_time() + r.t_end,
-        window_s: r.window.end - r.window.start,
-        t_eq: b.mean,
-        t_eq_err: b.std_error,
-        independent_samples: independent(r.window.samples, b.naive_error, b.std_error),
+        window_s: r.window.end - e.transient_s,
+        t_eq: r.t_eq.expect("steady state"),
+        t_eq_err: r.t_eq_err.expect("steady state"),
+        independent_samples: independent(e.samples, b.naive_error, b.std_error),
         kurtosis: r.vx.map_or(f64::NAN, |m| m.kurtosis),
+        transient_s: e.transient_s,
+        stationary: e.stationary,
     })
 }
 
@@ -244,14 +254,18 @@ fn independent(samples: usize, naive: f64, blocked: f64) -> f64 {
 fn soft(p: &Params, s: SoftSettings) -> Result<Measurement, SoftRunError> {
     let r = run_soft(p, s)?;
     let b = r.blocking.expect("the window holds samples");
+    let e = r.evidence.expect("the scenes have a steady state");
+    let steady = r.steady_state.expect("the scenes have a steady state");
     Ok(Measurement {
         wall_s: r.wall_s,
         sim_s: r.params.equilibration_time() + r.params.t_end,
-        window_s: r.params.t_end - r.window_start,
-        t_eq: b.mean,
-        t_eq_err: b.std_error,
-        independent_samples: independent(r.samples, b.naive_error, b.std_error),
+        window_s: r.params.t_end - steady.transient_s,
+        t_eq: e.blocking.mean,
+        t_eq_err: e.std_error,
+        independent_samples: independent(e.samples, b.naive_error, b.std_error),
         kurtosis: r.vx.map_or(f64::NAN, |m| m.kurtosis),
+        transient_s: steady.transient_s,
+        stationary: steady.stationary,
     })
 }
 
@@ -435,6 +449,7 @@ pub fn measure_scene(
         kurtosis_err: spread(&|m| m.kurtosis, kurtosis),
         t_mf,
         runs: budget.reference_seeds,
+        stationary_runs: refs.iter().filter(|m| m.stationary).count() as u64,
         wall_s: wall,
     };
     let rel = |x: f64, x_ref: f64| (x / x_ref - 1.0).abs();
