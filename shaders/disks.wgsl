@@ -2,21 +2,8 @@
 // kind = 1, the filled square of the box itself); the fragment shader cuts
 // an anti-aliased circle out of the quad.
 //
-// Coordinates: box units, the box is [0, 1]^2. The view uniform maps box
-// units to clip space and says how many pixels one box unit spans.
-
-struct View {
-    // clip = box * scale + offset
-    scale: vec2<f32>,
-    offset: vec2<f32>,
-    // pixels per box unit (for the 1-pixel anti-aliasing ramp)
-    pixels_per_unit: f32,
-    _pad0: f32,
-    _pad1: f32,
-    _pad2: f32,
-};
-
-@group(0) @binding(0) var<uniform> view: View;
+// Coordinates: box units, the box is [0, 1]^2; the view uniform
+// (view.wgsl, prepended) maps them to clip space.
 
 struct Instance {
     @location(0) center: vec2<f32>,

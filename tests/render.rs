@@ -53,13 +53,11 @@ fn one_disk_lands_on_the_right_pixels() {
     assert!((total / area - 1.0).abs() < 0.01, "ink {total} vs {area}");
 }
 
-#[test]
-fn a_lattice_at_area_fraction_nu_covers_nu_of_the_image() {
-    // 20 × 20 square lattice at nu = 0.34 in a box of side 1.
-    let n = 20;
-    let nu = 0.34;
+/// An `n × n` square lattice filling the box of side 1, and the radius at
+/// which its disks cover `nu` of it.
+fn square_lattice(n: usize, nu: f64) -> (Vec<[f64; 2]>, f64) {
     let radius = (nu / (n * n) as f64 / std::f64::consts::PI).sqrt();
-    let pos: Vec<[f64; 2]> = (0..n * n)
+    let pos = (0..n * n)
         .map(|k| {
             [
                 ((k % n) as f64 + 0.5) / n as f64,
@@ -67,6 +65,15 @@ fn a_lattice_at_area_fraction_nu_covers_nu_of_the_image() {
             ]
         })
         .collect();
+    (pos, radius)
+}
+
+#[test]
+fn a_lattice_at_area_fraction_nu_covers_nu_of_the_image() {
+    // 20 × 20 square lattice at nu = 0.34 in a box of side 1.
+    let n = 20;
+    let nu = 0.34;
+    let (pos, radius) = square_lattice(n, nu);
     let scene = Scene::new(1.0, radius, &pos, &vec![BLACK; n * n], WHITE, WHITE);
     let img = render(&scene, 512, 512);
     let total: f64 = img.pixels().map(|p| 1.0 - p.0[0] as f64 / 255.0).sum();
@@ -76,6 +83,49 @@ fn a_lattice_at_area_fraction_nu_covers_nu_of_the_image() {
         (fraction / nu - 1.0).abs() < 0.02,
         "covered {fraction}, nu {nu}"
     );
+}
+
+/// A large gas of disks smaller than a pixel is drawn as its density
+/// image (one square, not a quad per disk), and the image still covers ν of
+/// the box and puts the ink where the disks are.
+#[test]
+fn disks_under_a_pixel_are_drawn_as_a_density_image_that_covers_nu() {
+    // 300 × 300 square lattice at ν = 0.34, the left half only: radius
+    // 0.33 px at 256 px a side.
+    let n = 300;
+    let nu: f64 = 0.34;
+    let (pos, radius) = square_lattice(n, nu);
+    let colors: Vec<[f32; 4]> = pos
+        .iter()
+        .map(|p| if p[0] < 0.5 { BLACK } else { WHITE })
+        .collect();
+    let scene = Scene::new(1.0, radius, &pos, &colors, WHITE, WHITE);
+    let g = gpu();
+    let mut r = DiskRenderer::new(&g.device, granular_gas::render::headless::OFFSCREEN_FORMAT);
+    let img = g
+        .render(&mut r, &scene, &View::default(), 256, 256)
+        .unwrap();
+    assert!(r.draws_image(), "{} disks of 0.33 px drawn as quads", n * n);
+    let mean = |x0: u32, x1: u32| {
+        let mut sum = 0.0;
+        for y in 0..256 {
+            for x in x0..x1 {
+                sum += ink(&img, x, y);
+            }
+        }
+        sum / (256.0 * (x1 - x0) as f64)
+    };
+    // the black half covers ν (8-bit rounding of each pixel: ± 0.002)
+    let left = mean(0, 128);
+    assert!(
+        (left / nu - 1.0).abs() < 0.02,
+        "left half covered {left}, ν {nu}"
+    );
+    assert!(mean(128, 256) < 1e-9, "the white half has ink");
+    // A small gas at the same size stays circles.
+    let few = Scene::new(1.0, radius, &pos[..1000], &colors[..1000], WHITE, WHITE);
+    g.render(&mut r, &few, &View::default(), 256, 256).unwrap();
+    assert!(!r.draws_image());
 }
 
 #[test]

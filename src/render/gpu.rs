@@ -1,13 +1,30 @@
 //! The wgpu part: a pipeline that draws a [`Scene`] as instanced quads, each
 //! cut into an anti-aliased circle by the fragment shader
-//! (`shaders/disks.wgsl`). Works on any render target (window surface or
-//! offscreen texture) of any 8-bit colour format.
+//! (`shaders/disks.wgsl`); in a large gas whose disks are smaller than a
+//! pixel, as one textured square of its density image instead
+//! (`shaders/density.wgsl`, [`super::density`]). Works on any render target
+//! (window surface or offscreen texture) of any 8-bit colour format.
 
 use super::color::srgb_to_linear;
+use super::density::{DensityImage, draws_as_image};
 use super::scene::{Instance, Rgba, Scene};
 use super::view::View;
 
-const SHADER: &str = include_str!("../../shaders/disks.wgsl");
+const SHADER: &str = concat!(
+    include_str!("../../shaders/view.wgsl"),
+    include_str!("../../shaders/disks.wgsl")
+);
+const DENSITY_SHADER: &str = concat!(
+    include_str!("../../shaders/view.wgsl"),
+    include_str!("../../shaders/density.wgsl")
+);
+
+/// The density image's GPU side: its texture and the bind group that
+/// samples it.
+struct ImageTexture {
+    texture: wgpu::Texture,
+    bind_group: wgpu::BindGroup,
+}
 
 /// The GPU objects that draw disks.
 pub struct DiskRenderer {
@@ -20,6 +37,13 @@ pub struct DiskRenderer {
     srgb_target: bool,
     scissor: Option<[u32; 4]>,
     viewport: [f32; 4],
+    image_pipeline: wgpu::RenderPipeline,
+    image_layout: wgpu::BindGroupLayout,
+    sampler: wgpu::Sampler,
+    image: Option<ImageTexture>,
+    density: DensityImage,
+    /// Whether the last prepared scene is drawn as its density image.
+    image_mode: bool,
 }
 
 impl DiskRenderer {
@@ -49,38 +73,19 @@ impl DiskRenderer {
         });
         const ATTRIBUTES: [wgpu::VertexAttribute; 4] =
             wgpu::vertex_attr_array![0 => Float32x2, 1 => Float32, 2 => Float32, 3 => Float32x4];
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("disks"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
-                module: &module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
-                    array_stride: std::mem::size_of::<Instance>() as wgpu::BufferAddress,
-                    step_mode: wgpu::VertexStepMode::Instance,
-                    attributes: &ATTRIBUTES,
-                })],
-            },
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format,
-                    blend: Some(wgpu::BlendState::ALPHA_BLENDING),
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            primitive: wgpu::PrimitiveState {
-                topology: wgpu::PrimitiveTopology::TriangleStrip,
-                ..Default::default()
-            },
-            depth_stencil: None,
-            multisample: wgpu::MultisampleState::default(),
-            multiview_mask: None,
-            cache: None,
-        });
+        let pipeline = strip_pipeline(
+            device,
+            "disks",
+            &module,
+            &layout,
+            &[Some(wgpu::VertexBufferLayout {
+                array_stride: std::mem::size_of::<Instance>() as wgpu::BufferAddress,
+                step_mode: wgpu::VertexStepMode::Instance,
+                attributes: &ATTRIBUTES,
+            })],
+            format,
+            Some(wgpu::BlendState::ALPHA_BLENDING),
+        );
         let view_buffer = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("view"),
             size: std::mem::size_of::<super::view::ViewUniform>() as u64,
@@ -95,6 +100,14 @@ impl DiskRenderer {
                 resource: view_buffer.as_entire_binding(),
             }],
         });
+        let (image_pipeline, image_layout) =
+            Self::image_pipeline(device, format, &bind_group_layout);
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("density image"),
+            mag_filter: wgpu::FilterMode::Nearest,
+            min_filter: wgpu::FilterMode::Nearest,
+            ..Default::default()
+        });
         let capacity = 1024;
         DiskRenderer {
             pipeline,
@@ -106,7 +119,127 @@ impl DiskRenderer {
             srgb_target: format.is_srgb(),
             scissor: None,
             viewport: [0.0; 4],
+            image_pipeline,
+            image_layout,
+            sampler,
+            image: None,
+            density: DensityImage::default(),
+            image_mode: false,
         }
+    }
+
+    /// The pipeline that draws the box as one textured square, and the
+    /// layout of its texture's bind group.
+    fn image_pipeline(
+        device: &wgpu::Device,
+        format: wgpu::TextureFormat,
+        view_layout: &wgpu::BindGroupLayout,
+    ) -> (wgpu::RenderPipeline, wgpu::BindGroupLayout) {
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("density.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(DENSITY_SHADER.into()),
+        });
+        let image_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("density image"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
+            ],
+        });
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("density image"),
+            bind_group_layouts: &[Some(view_layout), Some(&image_layout)],
+            immediate_size: 0,
+        });
+        let pipeline = strip_pipeline(device, "density image", &module, &layout, &[], format, None);
+        (pipeline, image_layout)
+    }
+
+    /// Paints `scene` into the density image at `side` pixels a side and
+    /// uploads it.
+    fn upload_image(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        scene: &Scene,
+        side: u32,
+    ) {
+        self.density.paint(scene, side);
+        if self
+            .image
+            .as_ref()
+            .is_none_or(|i| i.texture.width() != side)
+        {
+            let format = if self.srgb_target {
+                wgpu::TextureFormat::Rgba8UnormSrgb
+            } else {
+                wgpu::TextureFormat::Rgba8Unorm
+            };
+            let texture = device.create_texture(&wgpu::TextureDescriptor {
+                label: Some("density image"),
+                size: wgpu::Extent3d {
+                    width: side,
+                    height: side,
+                    depth_or_array_layers: 1,
+                },
+                mip_level_count: 1,
+                sample_count: 1,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+                view_formats: &[],
+            });
+            let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
+            let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("density image"),
+                layout: &self.image_layout,
+                entries: &[
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: wgpu::BindingResource::TextureView(&view),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: wgpu::BindingResource::Sampler(&self.sampler),
+                    },
+                ],
+            });
+            self.image = Some(ImageTexture {
+                texture,
+                bind_group,
+            });
+        }
+        let texture = &self.image.as_ref().expect("made above").texture;
+        queue.write_texture(
+            texture.as_image_copy(),
+            &self.density.rgba,
+            wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(4 * side),
+                rows_per_image: Some(side),
+            },
+            texture.size(),
+        );
+    }
+
+    /// Whether the last prepared scene is drawn as its density image
+    /// (disks under a pixel, [`super::density`]).
+    pub fn draws_image(&self) -> bool {
+        self.image_mode
     }
 
     fn instance_buffer(device: &wgpu::Device, capacity: usize) -> wgpu::Buffer {
@@ -189,6 +322,34 @@ impl DiskRenderer {
             0,
             bytemuck::bytes_of(&view.uniform(w, h)),
         );
+        let pixels_per_unit = view.pixels_per_unit(w, h);
+        let side = pixels_per_unit.round().max(1.0);
+        self.image_mode = draws_as_image(scene, pixels_per_unit)
+            && side <= device.limits().max_texture_dimension_2d as f64;
+        if self.image_mode {
+            self.upload_image(device, queue, scene, side as u32);
+            self.count = 0;
+        } else {
+            self.upload_instances(device, queue, scene);
+        }
+        self.viewport = [ax as f32, ay as f32, w as f32, h as f32];
+        // Cut everything at the box edge, so periodic images show only
+        // where they belong (and at the viewport's edge).
+        self.scissor = view.box_rect(w, h).and_then(|r| {
+            let x0 = (ax as f64 + r.x.floor().max(0.0)) as u32;
+            let y0 = (ay as f64 + r.y.floor().max(0.0)) as u32;
+            let x1 = ((ax as f64 + (r.x + r.width).ceil()) as u32)
+                .min(target[0])
+                .min(ax + aw);
+            let y1 = ((ay as f64 + (r.y + r.height).ceil()) as u32)
+                .min(target[1])
+                .min(ay + ah);
+            (x1 > x0 && y1 > y0).then_some([x0, y0, x1 - x0, y1 - y0])
+        });
+    }
+
+    /// Uploads the instances of `scene`, encoded for the target.
+    fn upload_instances(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, scene: &Scene) {
         if scene.instances.len() > self.capacity {
             self.capacity = scene.instances.len().next_power_of_two();
             self.instances = Self::instance_buffer(device, self.capacity);
@@ -207,20 +368,6 @@ impl DiskRenderer {
             queue.write_buffer(&self.instances, 0, bytemuck::cast_slice(&scene.instances));
         }
         self.count = scene.instances.len() as u32;
-        self.viewport = [ax as f32, ay as f32, w as f32, h as f32];
-        // Cut everything at the box edge, so periodic images show only
-        // where they belong (and at the viewport's edge).
-        self.scissor = view.box_rect(w, h).and_then(|r| {
-            let x0 = (ax as f64 + r.x.floor().max(0.0)) as u32;
-            let y0 = (ay as f64 + r.y.floor().max(0.0)) as u32;
-            let x1 = ((ax as f64 + (r.x + r.width).ceil()) as u32)
-                .min(target[0])
-                .min(ax + aw);
-            let y1 = ((ay as f64 + (r.y + r.height).ceil()) as u32)
-                .min(target[1])
-                .min(ay + ah);
-            (x1 > x0 && y1 > y0).then_some([x0, y0, x1 - x0, y1 - y0])
-        });
     }
 
     /// The pixels the last [`DiskRenderer::prepare_in`] draws into
@@ -236,15 +383,63 @@ impl DiskRenderer {
         let Some([x, y, w, h]) = self.scissor else {
             return; // the box is outside the viewport
         };
-        if w == 0 || h == 0 || self.count == 0 {
+        if w == 0 || h == 0 || (self.count == 0 && !self.image_mode) {
             return;
         }
         let [vx, vy, vw, vh] = self.viewport;
         pass.set_viewport(vx, vy, vw, vh, 0.0, 1.0);
         pass.set_scissor_rect(x, y, w, h);
+        if let (true, Some(image)) = (self.image_mode, &self.image) {
+            pass.set_pipeline(&self.image_pipeline);
+            pass.set_bind_group(0, &self.bind_group, &[]);
+            pass.set_bind_group(1, &image.bind_group, &[]);
+            pass.draw(0..4, 0..1);
+            return;
+        }
         pass.set_pipeline(&self.pipeline);
         pass.set_bind_group(0, &self.bind_group, &[]);
         pass.set_vertex_buffer(0, self.instances.slice(..));
         pass.draw(0..4, 0..self.count);
     }
+}
+
+/// A render pipeline drawing triangle strips with the entry points
+/// `vs_main` and `fs_main` of `module` into targets of `format`.
+fn strip_pipeline(
+    device: &wgpu::Device,
+    label: &str,
+    module: &wgpu::ShaderModule,
+    layout: &wgpu::PipelineLayout,
+    buffers: &[Option<wgpu::VertexBufferLayout<'_>>],
+    format: wgpu::TextureFormat,
+    blend: Option<wgpu::BlendState>,
+) -> wgpu::RenderPipeline {
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(label),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers,
+        },
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some("fs_main"),
+            compilation_options: Default::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format,
+                blend,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        primitive: wgpu::PrimitiveState {
+            topology: wgpu::PrimitiveTopology::TriangleStrip,
+            ..Default::default()
+        },
+        depth_stencil: None,
+        multisample: wgpu::MultisampleState::default(),
+        multiview_mask: None,
+        cache: None,
+    })
 }

@@ -4,11 +4,14 @@
 //! - [`scene`]: disks in box units with colours and periodic images (no GPU)
 //! - [`view`]: box-to-viewport transform with zoom and pan
 //! - [`color`]: palettes and the perceptual colormap
-//! - [`gpu`]: the wgpu pipeline drawing a scene as instanced circles
+//! - [`gpu`]: the wgpu pipeline drawing a scene as instanced circles (or,
+//!   disks under a pixel, as its density image)
+//! - [`density`]: the density image of disks smaller than a pixel (no GPU)
 //! - [`headless`]: offscreen device, render to texture, read-back
 //! - [`overlay`]: legend and caption drawn onto a finished image
 
 pub mod color;
+pub mod density;
 pub mod gpu;
 pub mod headless;
 pub mod overlay;
