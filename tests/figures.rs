@@ -7,8 +7,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
+use granular_gas::experiment::timeline::{self, TimelineRecord};
 use granular_gas::figures::distribution::alpha;
 use granular_gas::figures::ensemble::RunRecord;
+use granular_gas::figures::plan::{Budget, Point};
 use libm::tgamma as gamma;
 use rand::SeedableRng;
 use rand_distr::{Distribution, Gamma};
@@ -49,6 +51,8 @@ fn synthetic(alpha_true: f64, b: f64, samples: usize, seed: u64, lim: f64) -> Ru
         tc_fraction: 0.0,
         wall_s: 0.0,
         collisions: 0,
+        collision_frequency: None,
+        timeline: None,
     }
 }
 
@@ -162,14 +166,7 @@ fn every_chart_is_written_and_is_not_blank() {
     let dir = scratch("smoke");
     let o = figures(&dir, &["--smoke"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    for name in [
-        "fig2",
-        "fig3",
-        "fig3-inset",
-        "alpha-r02",
-        "relaxation",
-        "nu-scaling",
-    ] {
+    for name in granular_gas::figures::names() {
         for ext in ["csv", "json"] {
             let text = std::fs::read_to_string(dir.join(format!("{name}.{ext}"))).unwrap();
             assert!(text.len() > 50, "{name}.{ext} is nearly empty");
@@ -187,9 +184,81 @@ fn every_chart_is_written_and_is_not_blank() {
             .count();
         let total = (img.width() * img.height()) as usize;
         assert!(ink > total / 100, "{name}.png: only {ink} dark pixels");
+        // The smoke gases (400 disks, 3 s) form no clusters to draw.
+        if name == "cluster-shape" {
+            continue;
+        }
         assert!(
             coloured > 200,
             "{name}.png: no data drawn ({coloured} coloured pixels)"
         );
     }
+}
+
+/// A record of point `p` whose timeline's label autocorrelation decays as
+/// exp(-τ/tau) (and never, for tau = ∞), sampled every `dt`.
+fn with_lifetime(p: &Point, replica: usize, tau: f64, dt: f64) -> RunRecord {
+    let acf: Vec<Option<f64>> = (0..timeline::LAGS)
+        .map(|k| Some((-(k as f64) * dt / tau).exp()))
+        .collect();
+    RunRecord {
+        key: p.key(),
+        replica,
+        collision_frequency: Some(100.0),
+        timeline: Some(TimelineRecord {
+            dt,
+            label_acf: acf.clone(),
+            density_acf: acf,
+            label_mean: 0.2,
+            ..TimelineRecord::default()
+        }),
+        ..synthetic(1.0, 1.0, 10, replica as u64, 4.0)
+    }
+}
+
+#[test]
+fn the_cluster_lifetime_is_the_decay_time_of_the_label_correlation() {
+    let figure = granular_gas::figures::find("cluster-lifetime").unwrap();
+    let points = figure.points(Budget::uniform(3));
+    // one point decays in 0.3 s (runs at 0.28, 0.30, 0.32 s), one never
+    let decaying: Vec<RunRecord> = [0.28, 0.30, 0.32]
+        .iter()
+        .enumerate()
+        .map(|(k, &tau)| with_lifetime(&points[0], k, tau, 0.01))
+        .collect();
+    let frozen: Vec<RunRecord> = (0..3)
+        .map(|k| with_lifetime(&points[1], k, f64::INFINITY, 0.01))
+        .collect();
+    let runs = vec![
+        (&points[0], decaying.iter().collect()),
+        (&points[1], frozen.iter().collect()),
+    ];
+    let reduced = figure.reduce(&runs).unwrap();
+    let mut lines = reduced.csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    for column in ["delta", "r", "n", "lifetime_s", "lifetime_err_s"] {
+        assert!(header.contains(&column), "{column} missing: {header:?}");
+    }
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let col = |row: &Vec<&str>, name: &str| -> String {
+        row[header.iter().position(|h| *h == name).unwrap()].to_string()
+    };
+    // the mean of exp(-t/τ_k) crosses 1/e near the mean τ; linear
+    // interpolation over 0.01 s steps is good to 0.002 s
+    let life: f64 = col(&rows[0], "lifetime_s").parse().unwrap();
+    assert!((life - 0.30).abs() < 0.003, "{life}");
+    let err: f64 = col(&rows[0], "lifetime_err_s").parse().unwrap();
+    let expected_err = 0.02 / 3f64.sqrt();
+    assert!(
+        (err - expected_err).abs() < 0.002,
+        "{err} against {expected_err}"
+    );
+    assert_eq!(col(&rows[0], "lifetime_bound"), "");
+    // in collisions per disk at 100 collisions per disk per second
+    let coll: f64 = col(&rows[0], "lifetime_collisions").parse().unwrap();
+    assert!((coll - 100.0 * life).abs() < 1e-9);
+    // a label that never decays gives the longest lag as a lower bound
+    assert_eq!(col(&rows[1], "lifetime_bound"), "longer");
+    let bound: f64 = col(&rows[1], "lifetime_s").parse().unwrap();
+    assert!((bound - (timeline::LAGS - 1) as f64 * 0.01).abs() < 1e-9);
 }

@@ -11,6 +11,10 @@
 //! inverse variance of `ln f` under counting statistics), so the
 //! near-Gaussian core rules.
 
+/// The range searched for α: a fit that ends at either end found no
+/// stretched exponential that fits.
+pub const ALPHA_SEARCH: (f64, f64) = (0.2, 5.0);
+
 /// How bins are weighed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Weighting {
@@ -98,7 +102,7 @@ pub fn fit_stretched_exponential(
         return None;
     }
     let cost = |a: f64| linear_fit(&points, a).2;
-    let (lo, hi) = (0.2f64, 5.0f64);
+    let (lo, hi) = ALPHA_SEARCH;
     let grid = 60;
     let mut best = (lo, f64::INFINITY);
     for k in 0..=grid {

@@ -18,10 +18,12 @@ pub struct FiguresArgs {
     /// Folder for the figures (NAME.csv, NAME.json, NAME.png) and the runs (runs/)
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
-    /// Make only this figure (fig2, fig3, fig3-inset, alpha-r02, relaxation, nu-scaling)
+    /// Make only this figure (fig2, fig3, fig3-inset, alpha-r02, relaxation, nu-scaling,
+    /// alpha-window, alpha-range, cluster-lifetime, cluster-shape, states)
     #[arg(long, value_name = "NAME")]
     only: Option<String>,
-    /// Runs per point (default: 8 at N = 1089 and 2 at N = 11025, all figures in under 30 minutes on 2 cores)
+    /// Runs per point (default: 8 at N = 1089 and 2 at N = 11025; 8 everywhere, the paper's size with
+    /// 8 runs per point, takes about 55 minutes on 2 cores)
     #[arg(long, value_name = "K", conflicts_with = "full")]
     runs: Option<usize>,
     /// The paper's statistics: 1000 runs per point at N = 1089, 200 at N = 11025

@@ -8,5 +8,6 @@ pub mod files;
 pub mod report;
 pub mod run;
 pub mod soft_run;
+pub mod timeline;
 pub mod tradeoff;
 pub mod trajectory;

@@ -4,7 +4,7 @@
 use super::ensemble::RunRecord;
 use super::fig3::alpha_curves;
 use super::plan::{Budget, Point, base, point, steady_run};
-use super::plot::{COLORS, Chart, Series};
+use super::plot::{COLORS, Chart, Legend, Panel, Series};
 use super::{Figure, Reduced};
 use crate::physics::Params;
 
@@ -51,14 +51,17 @@ impl Figure for AlphaR02 {
         Ok(Reduced {
             csv,
             json,
-            chart: Chart {
-                title: "α at r = 0.2, N = 1089",
-                x_label: "δ",
-                y_label: "α",
-                log_y: false,
-                legend_left: false,
-            },
-            series,
+            panels: vec![Panel {
+                chart: Chart {
+                    title: "α at r = 0.2, N = 1089",
+                    x_label: "δ",
+                    y_label: "α",
+                    log_x: false,
+                    log_y: false,
+                    legend: Legend::UpperRight,
+                },
+                series,
+            }],
         })
     }
 }

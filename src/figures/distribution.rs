@@ -54,9 +54,36 @@ impl Pooled {
             .collect()
     }
 
+    /// Counts in the layout of [`pool`] ([`BINS`] bins over ±[`RANGE`]).
+    pub fn from_counts(counts: Vec<f64>) -> Pooled {
+        assert_eq!(counts.len(), BINS, "the pooled layout has {BINS} bins");
+        let width = 2.0 * RANGE / BINS as f64;
+        let centers = (0..BINS)
+            .map(|k| -RANGE + (k as f64 + 0.5) * width)
+            .collect();
+        Pooled { centers, counts }
+    }
+
     /// Fit of the pooled distribution.
     pub fn fit(&self, weighting: Weighting) -> Option<StretchedExponential> {
-        let counts: Vec<u64> = self.counts.iter().map(|c| c.round() as u64).collect();
+        self.fit_within(weighting, RANGE)
+    }
+
+    /// Fit of the pooled distribution over the bins with `|v_x|/rms` at
+    /// most `v_max` only.
+    pub fn fit_within(&self, weighting: Weighting, v_max: f64) -> Option<StretchedExponential> {
+        let counts: Vec<u64> = self
+            .counts
+            .iter()
+            .zip(&self.centers)
+            .map(|(c, v)| {
+                if v.abs() <= v_max {
+                    c.round() as u64
+                } else {
+                    0
+                }
+            })
+            .collect();
         fit_stretched_exponential(
             &self.centers,
             &self.density(),
@@ -72,9 +99,6 @@ impl Pooled {
 /// `v_x` (proportional re-binning of overlapping bins).
 pub fn pool(records: &[&RunRecord]) -> Pooled {
     let width = 2.0 * RANGE / BINS as f64;
-    let centers: Vec<f64> = (0..BINS)
-        .map(|k| -RANGE + (k as f64 + 0.5) * width)
-        .collect();
     let mut counts = vec![0.0; BINS];
     for r in records {
         let Some(var) = r.var_vx else { continue };
@@ -98,7 +122,7 @@ pub fn pool(records: &[&RunRecord]) -> Pooled {
             }
         }
     }
-    Pooled { centers, counts }
+    Pooled::from_counts(counts)
 }
 
 /// α of both weightings with bootstrap errors over runs.
@@ -118,18 +142,39 @@ pub struct AlphaFit {
 
 /// Fits the pooled distribution of `records` and bootstraps over runs.
 pub fn alpha(records: &[&RunRecord], seed: u64) -> Option<AlphaFit> {
-    let pooled = pool(records);
-    let fit = pooled.fit(Weighting::Unweighted)?;
-    let weighted = pooled.fit(Weighting::Counts)?;
+    let by_index = |runs: &[usize]| {
+        let chosen: Vec<&RunRecord> = runs.iter().map(|&k| records[k]).collect();
+        pool(&chosen)
+    };
+    let mut fit = alpha_by(records.len(), by_index, RANGE, seed)?;
+    let k: Vec<f64> = records.iter().filter_map(|r| r.kurtosis).collect();
+    fit.kurtosis = k.iter().sum::<f64>() / k.len().max(1) as f64;
+    Some(fit)
+}
+
+/// Fits the distribution that `pool` makes of all `runs` runs, over the
+/// bins up to `v_max` rms, and bootstraps: `pool` is given the indices of
+/// each resample of the runs (with repeats). Kurtosis NaN (the caller's).
+pub fn alpha_by(
+    runs: usize,
+    pool: impl Fn(&[usize]) -> Pooled,
+    v_max: f64,
+    seed: u64,
+) -> Option<AlphaFit> {
+    let all: Vec<usize> = (0..runs).collect();
+    let pooled = pool(&all);
+    let fit = pooled.fit_within(Weighting::Unweighted, v_max)?;
+    let weighted = pooled.fit_within(Weighting::Counts, v_max)?;
     let mut rng = Pcg64Mcg::seed_from_u64(seed);
     let (mut au, mut aw, mut f0s, mut bs) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    if records.len() > 1 {
+    if runs > 1 {
         for _ in 0..BOOTSTRAP {
-            let sample: Vec<&RunRecord> = (0..records.len())
-                .map(|_| records[rng.random_range(0..records.len())])
-                .collect();
+            let sample: Vec<usize> = (0..runs).map(|_| rng.random_range(0..runs)).collect();
             let p = pool(&sample);
-            if let (Some(u), Some(w)) = (p.fit(Weighting::Unweighted), p.fit(Weighting::Counts)) {
+            if let (Some(u), Some(w)) = (
+                p.fit_within(Weighting::Unweighted, v_max),
+                p.fit_within(Weighting::Counts, v_max),
+            ) {
                 au.push(u.alpha);
                 aw.push(w.alpha);
                 f0s.push(u.f0);
@@ -144,13 +189,12 @@ pub fn alpha(records: &[&RunRecord], seed: u64) -> Option<AlphaFit> {
         let m = v.iter().sum::<f64>() / v.len() as f64;
         (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64).sqrt()
     };
-    let k: Vec<f64> = records.iter().filter_map(|r| r.kurtosis).collect();
     Some(AlphaFit {
         unweighted: (fit.alpha, sd(&au)),
         weighted: (weighted.alpha, sd(&aw)),
         fit,
         f0_b_err: (sd(&f0s), sd(&bs)),
-        kurtosis: k.iter().sum::<f64>() / k.len().max(1) as f64,
+        kurtosis: f64::NAN,
     })
 }
 

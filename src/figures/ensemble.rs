@@ -13,7 +13,8 @@ use serde::{Deserialize, Serialize};
 
 use super::plan::Unit;
 use crate::experiment::files::{self, FileError};
-use crate::experiment::run::{RunError, run};
+use crate::experiment::run::{RunError, RunState};
+use crate::experiment::timeline::{Timeline, TimelineRecord};
 
 /// What one run contributes to the figures.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -53,6 +54,15 @@ pub struct RunRecord {
     pub wall_s: f64,
     /// Collisions after switch-on.
     pub collisions: u64,
+    /// Collisions per disk per second over the steady-state window, 1/s.
+    #[serde(default)]
+    pub collision_frequency: Option<f64>,
+    /// The run's course: velocity distributions per time window, the
+    /// crystalline fraction and density fluctuations at every instant,
+    /// lifetimes and clusters after the transient (None in records
+    /// written before it existed).
+    #[serde(default)]
+    pub timeline: Option<TimelineRecord>,
 }
 
 /// Where unit `u`'s record lives under `dir`.
@@ -64,7 +74,10 @@ pub fn record_path(dir: &Path, u: &Unit) -> PathBuf {
 
 /// Runs `u` and returns its record.
 pub fn run_unit(u: &Unit) -> Result<RunRecord, RunError> {
-    let out = run(&u.params, &mut |_| {})?;
+    let mut state = RunState::start(&u.params, &mut |_| {})?;
+    let mut timeline = Timeline::new(&state.params);
+    state.drive(&mut [&mut timeline], &mut |_| {})?;
+    let out = state.finish();
     let r = &out.report;
     let (hist_lo, hist_hi, hist) = match &out.histogram {
         Some(h) => {
@@ -101,6 +114,8 @@ pub fn run_unit(u: &Unit) -> Result<RunRecord, RunError> {
         },
         wall_s: r.wall_s,
         collisions: r.collisions,
+        collision_frequency: r.omega_measured,
+        timeline: Some(timeline.finish()),
     })
 }
 

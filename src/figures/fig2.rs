@@ -1,7 +1,9 @@
 //! Fig. 2 of the paper: the steady-state temperature over the mean-field
 //! one, `T_eq / T_mf`, against the restitution r for several driving
-//! exponents δ (N = 1089, ν = 0.34), with the Maxwellian-closure
-//! correction of the mean-field heating beside it.
+//! exponents δ (ν = 0.34), with the Maxwellian-closure correction of the
+//! mean-field heating beside it. The paper's two panels at its size,
+//! N = 11025 (δ ≥ 0 in (a), δ < 0 in (b), each with its own axis scale),
+//! and the same two at N = 1089 below them.
 
 use std::fmt::Write as _;
 
@@ -10,7 +12,7 @@ use serde_json::json;
 use super::distribution::mean_err;
 use super::ensemble::RunRecord;
 use super::plan::{Budget, Point, base, point, steady_run};
-use super::plot::{COLORS, Chart, Series};
+use super::plot::{COLORS, Chart, Legend, Panel, Series};
 use super::{Curves, Figure, Reduced};
 use crate::physics::Params;
 
@@ -18,6 +20,8 @@ use crate::physics::Params;
 pub const DELTAS: [f64; 5] = [-0.5, -0.25, 0.0, 0.5, 1.0];
 /// The restitutions of the figure.
 pub const RESTITUTIONS: [f64; 7] = [0.3, 0.5, 0.7, 0.8, 0.9, 0.95, 0.99];
+/// The system sizes: the paper's, and the small one.
+pub const SIZES: [usize; 2] = [11025, 1089];
 
 /// `T_eq / T_mf` that the mean-field theory predicts when its heating
 /// `H_dr <(|v|/v_r)^{2δ}>` is evaluated for a Maxwellian instead of with the
@@ -25,6 +29,22 @@ pub const RESTITUTIONS: [f64; 7] = [0.3, 0.5, 0.7, 0.8, 0.9, 0.95, 0.99];
 /// into the factor `Γ(1 + δ)^{2/(3 - 2δ)}` on `T_mf`.
 pub fn maxwellian_closure(delta: f64) -> f64 {
     libm::tgamma(1.0 + delta).powf(2.0 / (3.0 - 2.0 * delta))
+}
+
+/// `T_eq / T_mf` of each run of `records` with a steady state, their mean
+/// and its standard error, and how many runs failed their own
+/// stationarity test.
+pub(super) fn t_ratios(records: &[&RunRecord]) -> (Vec<f64>, f64, f64, usize) {
+    let ratios: Vec<f64> = records
+        .iter()
+        .filter_map(|x| Some(x.t_eq? / x.t_mf?))
+        .collect();
+    let (m, e) = mean_err(&ratios);
+    let drifting = records
+        .iter()
+        .filter(|x| x.stationary == Some(false))
+        .count();
+    (ratios, m, e, drifting)
 }
 
 /// Fig. 2.
@@ -37,14 +57,16 @@ impl Figure for Fig2 {
 
     fn points(&self, b: Budget) -> Vec<Point> {
         let mut v = Vec::new();
-        for delta in DELTAS {
-            for r in RESTITUTIONS {
-                let p = steady_run(Params {
-                    delta,
-                    r,
-                    ..base(1089)
-                });
-                v.push(point(format!("delta={delta},r={r}"), p, b));
+        for n in SIZES {
+            for delta in DELTAS {
+                for r in RESTITUTIONS {
+                    let p = steady_run(Params {
+                        delta,
+                        r,
+                        ..base(n)
+                    });
+                    v.push(point(format!("N={n},delta={delta},r={r}"), p, b));
+                }
             }
         }
         v
@@ -52,79 +74,112 @@ impl Figure for Fig2 {
 
     fn reduce(&self, runs: &[(&Point, Vec<&RunRecord>)]) -> Result<Reduced, String> {
         let mut csv = String::from(
-            "delta,r,runs,t_ratio,t_ratio_err,t_ratio_maxwellian_closure,not_stationary\n",
+            "n,delta,r,runs,t_ratio,t_ratio_err,t_ratio_maxwellian_closure,not_stationary\n",
         );
         let mut by_delta = Curves::new();
         let mut points_json = Vec::new();
         let mut flagged = Vec::new();
         for (p, records) in runs {
-            let (delta, r) = (p.params.delta, p.params.r);
-            let ratios: Vec<f64> = records
-                .iter()
-                .filter_map(|x| Some(x.t_eq? / x.t_mf?))
-                .collect();
-            let (m, e) = mean_err(&ratios);
+            let (n, delta, r) = (p.params.n, p.params.delta, p.params.r);
+            let (ratios, m, e, drifting) = t_ratios(records);
             let closure = maxwellian_closure(delta);
-            // runs whose window failed its own stationarity test
-            let drifting = records
-                .iter()
-                .filter(|x| x.stationary == Some(false))
-                .count();
             let _ = writeln!(
                 csv,
-                "{delta},{r},{},{m},{e},{closure},{drifting}",
+                "{n},{delta},{r},{},{m},{e},{closure},{drifting}",
                 ratios.len()
             );
-            points_json.push(json!({"delta": delta, "r": r, "runs": ratios.len(), "t_ratio": m, "t_ratio_err": e, "not_stationary": drifting}));
-            by_delta.push(delta, (r, m, e));
+            points_json.push(json!({"n": n, "delta": delta, "r": r, "runs": ratios.len(), "t_ratio": m, "t_ratio_err": e, "not_stationary": drifting}));
+            by_delta.push((n, delta.to_bits()), (r, m, e));
             if drifting > 0 {
-                flagged.push((r, m));
+                flagged.push((n, delta < 0.0, (r, m)));
             }
         }
-        let mut series = Vec::new();
-        for (k, (delta, pts)) in by_delta.0.iter().enumerate() {
-            let c = COLORS[k % COLORS.len()];
-            series.push(Series::data(
-                format!("δ = {delta}"),
-                pts.iter().map(|p| (p.0, p.1)).collect(),
-                pts.iter()
-                    .map(|p| if p.2.is_finite() { p.2 } else { 0.0 })
-                    .collect(),
-                c,
-            ));
-            let closure = maxwellian_closure(*delta);
-            if (closure - 1.0).abs() > 1e-9 {
-                series.push(Series::dashed(
-                    format!("δ = {delta}: Maxwellian closure"),
-                    vec![(0.3, closure), (1.0, closure)],
-                    c,
+        // Panels: (N, δ < 0), the paper's size first.
+        let title = |n: usize, negative: bool| match (n, negative) {
+            (11025, false) => "(a) T_eq / T_mf, N = 11025, δ ≥ 0",
+            (11025, true) => "(b) T_eq / T_mf, N = 11025, δ < 0",
+            (1089, false) => "(c) T_eq / T_mf, N = 1089, δ ≥ 0",
+            (1089, true) => "(d) T_eq / T_mf, N = 1089, δ < 0",
+            (_, false) => "T_eq / T_mf, δ ≥ 0",
+            (_, true) => "T_eq / T_mf, δ < 0",
+        };
+        let mut sizes: Vec<usize> = Vec::new();
+        for ((n, _), _) in &by_delta.0 {
+            if !sizes.contains(n) {
+                sizes.push(*n);
+            }
+        }
+        let mut panels = Vec::new();
+        for n in &sizes {
+            for negative in [false, true] {
+                let mut series = Vec::new();
+                for (k, ((pn, bits), pts)) in by_delta.0.iter().enumerate() {
+                    let delta = f64::from_bits(*bits);
+                    if pn != n || (delta < 0.0) != negative {
+                        continue;
+                    }
+                    let c = COLORS[k % DELTAS.len()];
+                    series.push(Series::data(
+                        format!("δ = {delta}"),
+                        pts.iter().map(|p| (p.0, p.1)).collect(),
+                        pts.iter()
+                            .map(|p| if p.2.is_finite() { p.2 } else { 0.0 })
+                            .collect(),
+                        c,
+                    ));
+                    let closure = maxwellian_closure(delta);
+                    if (closure - 1.0).abs() > 1e-9 {
+                        // one legend entry below for all the closure lines
+                        series.push(Series::dashed("", vec![(0.3, closure), (1.0, closure)], c));
+                    }
+                }
+                if series.is_empty() {
+                    continue;
+                }
+                let rings: Vec<(f64, f64)> = flagged
+                    .iter()
+                    .filter(|f| f.0 == *n && f.1 == negative)
+                    .map(|f| f.2)
+                    .collect();
+                if !rings.is_empty() {
+                    series.push(Series::rings(
+                        "a run failed its stationarity test",
+                        rings,
+                        COLORS[6],
+                    ));
+                }
+                series.push(Series::line(
+                    "mean field (Eq. 4)",
+                    vec![(0.3, 1.0), (1.0, 1.0)],
+                    COLORS[6],
                 ));
+                series.push(Series::dashed(
+                    "dashed: its Maxwellian closure",
+                    Vec::new(),
+                    COLORS[6],
+                ));
+                panels.push(Panel {
+                    chart: Chart {
+                        title: title(*n, negative),
+                        x_label: "restitution r",
+                        y_label: "T_eq / T_mf",
+                        log_x: false,
+                        log_y: false,
+                        legend: if negative {
+                            Legend::LowerLeft
+                        } else {
+                            Legend::UpperMiddle
+                        },
+                    },
+                    series,
+                });
             }
         }
-        if !flagged.is_empty() {
-            series.push(Series::rings(
-                "a run failed its stationarity test",
-                flagged,
-                COLORS[6],
-            ));
-        }
-        series.push(Series::line(
-            "mean field (Eq. 4)",
-            vec![(0.3, 1.0), (1.0, 1.0)],
-            COLORS[6],
-        ));
         Ok(Reduced {
             csv,
             json: json!({"figure": self.name(), "points": points_json,
                 "maxwellian_closure": "T_mf with the heating times Γ(1+δ): ratio Γ(1+δ)^(2/(3-2δ))"}),
-            chart: Chart {
-                title: "T_eq / T_mf against r (N = 1089)",
-                x_label: "restitution r",
-                y_label: "T_eq / T_mf",
-                log_y: false,
-                legend_left: false,
-            },
-            series,
+            panels,
         })
     }
 }

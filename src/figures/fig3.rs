@@ -10,7 +10,7 @@ use serde_json::json;
 use super::distribution::{BINS, BOOTSTRAP, MIN_COUNT, RANGE, alpha, paper_style};
 use super::ensemble::RunRecord;
 use super::plan::{Budget, Point, base, point, steady_run};
-use super::plot::{COLORS, Chart, Series};
+use super::plot::{COLORS, Chart, Legend, Panel, Series};
 use super::{Curves, Figure, Reduced};
 use crate::physics::Params;
 
@@ -20,7 +20,7 @@ pub const PAPER_ALPHA: [(f64, f64, f64); 2] = [(0.9, 1.05, 0.09), (0.95, 1.02, 0
 /// The restitutions at N = 1089.
 pub const RESTITUTIONS_SMALL: [f64; 7] = [0.3, 0.5, 0.7, 0.8, 0.9, 0.95, 0.99];
 /// The restitutions at N = 11025 (runs of at most 60 s).
-pub const RESTITUTIONS_LARGE: [f64; 3] = [0.8, 0.9, 0.95];
+pub const RESTITUTIONS_LARGE: [f64; 6] = [0.7, 0.8, 0.9, 0.95, 0.97, 0.99];
 
 /// Fig. 3.
 pub struct Fig3;
@@ -60,14 +60,17 @@ impl Figure for Fig3 {
         Ok(Reduced {
             csv,
             json,
-            chart: Chart {
-                title: "α of f(v_x) against r (δ = 1)",
-                legend_left: true,
-                x_label: "restitution r",
-                y_label: "α",
-                log_y: false,
-            },
-            series,
+            panels: vec![Panel {
+                chart: Chart {
+                    title: "α of f(v_x) against r (δ = 1)",
+                    legend: Legend::UpperLeft,
+                    x_label: "restitution r",
+                    y_label: "α",
+                    log_x: false,
+                    log_y: false,
+                },
+                series,
+            }],
         })
     }
 }

@@ -10,7 +10,7 @@ use serde_json::json;
 use super::distribution::{alpha, paper_style, pool};
 use super::ensemble::RunRecord;
 use super::plan::{Budget, Point, base, point, steady_run};
-use super::plot::{COLORS, Chart, Series};
+use super::plot::{COLORS, Chart, Legend, Panel, Series};
 use super::{Figure, Reduced};
 use crate::physics::Params;
 
@@ -74,14 +74,17 @@ impl Figure for Fig3Inset {
                 "alpha_paper_style": paper_style(a.unweighted.0, a.unweighted.1),
                 "alpha_weighted_paper_style": paper_style(a.weighted.0, a.weighted.1),
                 "paper": PAPER_ALPHA}),
-            chart: Chart {
-                title: "f(v_x) at N = 1089, r = 0.9, δ = 1",
-                x_label: "v_x / rms",
-                y_label: "f",
-                log_y: true,
-                legend_left: false,
-            },
-            series,
+            panels: vec![Panel {
+                chart: Chart {
+                    title: "f(v_x) at N = 1089, r = 0.9, δ = 1",
+                    x_label: "v_x / rms",
+                    y_label: "f",
+                    log_x: false,
+                    log_y: true,
+                    legend: Legend::UpperRight,
+                },
+                series,
+            }],
         })
     }
 }

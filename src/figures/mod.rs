@@ -5,6 +5,10 @@
 //! figure's CSV, JSON and PNG.
 
 pub mod alpha_r02;
+pub mod alpha_range;
+pub mod alpha_window;
+pub mod cluster_lifetime;
+pub mod cluster_shape;
 pub mod distribution;
 pub mod ensemble;
 pub mod fig2;
@@ -15,11 +19,12 @@ pub mod plan;
 pub mod plot;
 pub mod relaxation;
 pub mod report;
+pub mod states;
 pub mod tradeoff_chart;
 
 use ensemble::RunRecord;
 use plan::{Budget, Point};
-use plot::{Chart, Series};
+use plot::Panel;
 
 /// One of the paper's measurements.
 pub trait Figure: Sync {
@@ -37,10 +42,8 @@ pub struct Reduced {
     pub csv: String,
     /// Parameters and fitted values.
     pub json: serde_json::Value,
-    /// The chart's frame.
-    pub chart: Chart<'static>,
-    /// The chart's curves and points.
-    pub series: Vec<Series>,
+    /// The chart's panels (one, or several side by side in rows of two).
+    pub panels: Vec<Panel>,
 }
 
 /// Points grouped into curves by a key (δ, N, ...), keys in the order
@@ -69,13 +72,18 @@ impl<K: PartialEq, P> Default for Curves<K, P> {
 }
 
 /// The figures, in the order they are made.
-pub const FIGURES: [&dyn Figure; 6] = [
+pub const FIGURES: [&dyn Figure; 11] = [
     &fig2::Fig2,
     &fig3::Fig3,
     &fig3_inset::Fig3Inset,
     &alpha_r02::AlphaR02,
     &relaxation::Relaxation,
     &nu_scaling::NuScaling,
+    &alpha_window::AlphaWindow,
+    &alpha_range::AlphaRange,
+    &cluster_lifetime::ClusterLifetime,
+    &cluster_shape::ClusterShape,
+    &states::States,
 ];
 
 /// The figure called `name`.

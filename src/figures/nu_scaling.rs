@@ -9,7 +9,7 @@ use serde_json::json;
 use super::distribution::mean_err;
 use super::ensemble::RunRecord;
 use super::plan::{Budget, Point, base, point, steady_run};
-use super::plot::{COLORS, Chart, Series};
+use super::plot::{COLORS, Chart, Legend, Panel, Series};
 use super::{Curves, Figure, Reduced};
 use crate::physics::Params;
 
@@ -75,14 +75,17 @@ impl Figure for NuScaling {
         Ok(Reduced {
             csv,
             json: json!({"figure": self.name(), "csv": format!("{}.csv", self.name())}),
-            chart: Chart {
-                title: "T_eq against area fraction (r = 0.9, N = 1089)",
-                x_label: "ν",
-                y_label: "T_eq",
-                log_y: true,
-                legend_left: false,
-            },
-            series,
+            panels: vec![Panel {
+                chart: Chart {
+                    title: "T_eq against area fraction (r = 0.9, N = 1089)",
+                    x_label: "ν",
+                    y_label: "T_eq",
+                    log_x: false,
+                    log_y: true,
+                    legend: Legend::UpperRight,
+                },
+                series,
+            }],
         })
     }
 }

@@ -18,7 +18,7 @@ pub struct Budget {
 }
 
 impl Budget {
-    /// The default: all figures in well under 30 minutes on two cores.
+    /// The default: all figures in about 17 minutes on two cores.
     pub const DEFAULT: Budget = Budget {
         small: 8,
         large: 2,
@@ -62,10 +62,13 @@ pub struct Point {
 }
 
 impl Point {
-    /// A stable key naming the parameter set (folder of its runs).
+    /// A stable key naming the parameter set (folder of its runs): every
+    /// parameter but the seed, those at their defaults left out (a
+    /// transient equal to the default rule's included), so that two points
+    /// share runs only when their runs are the same.
     pub fn key(&self) -> String {
         let p = &self.params;
-        format!(
+        let mut key = format!(
             "n{}-nu{}-r{}-d{}-h{}-f{}-tc{}-t0{}-te{}",
             p.n,
             p.nu,
@@ -76,7 +79,32 @@ impl Point {
             p.t_c,
             p.t0.map_or("mf".to_string(), |t| format!("{t:e}")),
             p.t_end
-        )
+        );
+        let defaults = Params::default();
+        let by_rule = Params {
+            transient: None,
+            ..p.clone()
+        }
+        .transient_time();
+        let extras = [
+            ("a", (p.a != defaults.a).then_some(p.a)),
+            ("m", (p.m != defaults.m).then_some(p.m)),
+            ("vr", (p.v_r != defaults.v_r).then_some(p.v_r)),
+            ("vf", (p.v_floor != defaults.v_floor).then_some(p.v_floor)),
+            ("teq", p.t_equil),
+            ("dt", p.sample),
+            (
+                "tr",
+                p.transient
+                    .filter(|&t| (t - by_rule).abs() > 1e-12 * t.abs().max(1.0)),
+            ),
+        ];
+        for (name, value) in extras {
+            if let Some(v) = value {
+                key.push_str(&format!("-{name}{v}"));
+            }
+        }
+        key
     }
 }
 
@@ -203,5 +231,34 @@ mod tests {
             unit.params.validate().unwrap();
         }
         assert_ne!(seed("a", 0), seed("a", 1));
+    }
+
+    #[test]
+    fn points_that_differ_in_any_parameter_have_different_keys() {
+        let base = steady_run(base(1089));
+        let at = |params: Params| Point {
+            label: String::new(),
+            params,
+            runs: 1,
+        };
+        let key = at(base.clone()).key();
+        // the transient steady_run sets is the default rule's: no suffix
+        assert!(!key.contains("-tr"), "{key}");
+        for other in [
+            Params {
+                transient: Some(0.5),
+                ..base.clone()
+            },
+            Params {
+                sample: Some(0.01),
+                ..base.clone()
+            },
+            Params {
+                v_floor: 1e-2,
+                ..base.clone()
+            },
+        ] {
+            assert_ne!(at(other).key(), key);
+        }
     }
 }

@@ -21,7 +21,7 @@ pub(crate) fn register_font() {
 /// One data set of a chart.
 #[derive(Clone, Debug)]
 pub struct Series {
-    /// Legend entry.
+    /// Legend entry (none if empty).
     pub name: String,
     /// `(x, y)` points.
     pub points: Vec<(f64, f64)>,
@@ -105,6 +105,23 @@ pub const COLORS: [RGBColor; 7] = [
     RGBColor(0, 0, 0),
 ];
 
+/// Where a chart's legend goes (inside the plotting area, off the data).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Legend {
+    /// Upper left corner.
+    UpperLeft,
+    /// Top, centred.
+    UpperMiddle,
+    /// Upper right corner.
+    UpperRight,
+    /// Right edge, centred.
+    MiddleRight,
+    /// Lower left corner.
+    LowerLeft,
+    /// Lower right corner.
+    LowerRight,
+}
+
 /// A chart's frame.
 pub struct Chart<'a> {
     /// Title.
@@ -113,26 +130,71 @@ pub struct Chart<'a> {
     pub x_label: &'a str,
     /// y axis label.
     pub y_label: &'a str,
+    /// Plot log10 of x, labelled as powers of ten.
+    pub log_x: bool,
     /// Plot log10 of y, labelled as powers of ten.
     pub log_y: bool,
-    /// Legend in the upper left corner (else upper right).
-    pub legend_left: bool,
+    /// Where the legend goes.
+    pub legend: Legend,
 }
 
-/// Draws `series` into a 900 × 620 PNG at `path`.
-pub fn draw(path: &Path, chart: &Chart<'_>, series: &[Series]) -> Result<(), String> {
+/// One chart of a figure: its frame and its data.
+pub struct Panel {
+    /// The frame.
+    pub chart: Chart<'static>,
+    /// The curves and points.
+    pub series: Vec<Series>,
+}
+
+/// Draws `panels` into a PNG at `path`: one panel 900 × 620, more in rows
+/// of two panels of 800 × 580.
+pub fn draw(path: &Path, panels: &[Panel]) -> Result<(), String> {
     register_font();
-    let (w, h) = (900u32, 620u32);
+    let (cols, rows) = match panels.len() {
+        0 => return Err(format!("{}: no panel", path.display())),
+        1 => (1, 1),
+        n => (2, n.div_ceil(2)),
+    };
+    let (pw, ph) = if cols == 1 {
+        (900u32, 620u32)
+    } else {
+        (800, 580)
+    };
+    let (w, h) = (pw * cols as u32, ph * rows as u32);
+    let mut buffer = vec![255u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let areas = root.split_evenly((rows, cols));
+        for (panel, area) in panels.iter().zip(&areas) {
+            draw_panel(area, &panel.chart, &panel.series)
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+        }
+        root.present().map_err(|e| e.to_string())?;
+    }
+    write_png(path, w, h, buffer)
+}
+
+/// Draws one chart into `root`.
+fn draw_panel(
+    root: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
+    chart: &Chart<'_>,
+    series: &[Series],
+) -> Result<(), String> {
+    let tx = |x: f64| if chart.log_x { x.log10() } else { x };
     let tf = |y: f64| if chart.log_y { y.log10() } else { y };
+    let usable = |x: f64, y: f64| {
+        x.is_finite() && y.is_finite() && (!chart.log_y || y > 0.0) && (!chart.log_x || x > 0.0)
+    };
     let mut xs = Vec::new();
     let mut ys = Vec::new();
     for s in series {
         for (k, &(x, y)) in s.points.iter().enumerate() {
             let e = s.errors.as_ref().map_or(0.0, |e| e[k]);
-            if !(x.is_finite() && y.is_finite()) || (chart.log_y && y <= 0.0) {
+            if !usable(x, y) {
                 continue;
             }
-            xs.push(x);
+            xs.push(tx(x));
             ys.push(tf(y));
             if e > 0.0 && (!chart.log_y || y - e > 0.0) {
                 ys.push(tf(y - e));
@@ -141,22 +203,31 @@ pub fn draw(path: &Path, chart: &Chart<'_>, series: &[Series]) -> Result<(), Str
         }
     }
     if xs.is_empty() {
-        return Err(format!("{}: nothing to plot", path.display()));
+        // A measurement that found nothing (no clusters in a short run,
+        // say) still gets its panel, saying so; the CSV has the zeros.
+        root.titled(chart.title, ("sans-serif", 24))
+            .and_then(|a| {
+                let (w, h) = a.dim_in_pixel();
+                a.draw(&Text::new(
+                    "nothing to plot: no data points (see the CSV)",
+                    (w as i32 / 2 - 190, h as i32 / 2),
+                    ("sans-serif", 18),
+                ))
+            })
+            .map_err(|e| e.to_string())?;
+        return Ok(());
     }
     let (x0, x1) = bounds(&xs);
     let (y0, y1) = bounds(&ys);
-    let mut buffer = vec![255u8; (w * h * 3) as usize];
     {
-        let root = BitMapBackend::with_buffer(&mut buffer, (w, h)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
-        let mut c = ChartBuilder::on(&root)
+        let mut c = ChartBuilder::on(root)
             .caption(chart.title, ("sans-serif", 24))
             .margin(16)
             .x_label_area_size(48)
             .y_label_area_size(72)
             .build_cartesian_2d(x0..x1, y0..y1)
             .map_err(|e| e.to_string())?;
-        let log_y = chart.log_y;
+        let (log_x, log_y) = (chart.log_x, chart.log_y);
         c.configure_mesh()
             .x_desc(chart.x_label)
             .y_desc(chart.y_label)
@@ -164,12 +235,18 @@ pub fn draw(path: &Path, chart: &Chart<'_>, series: &[Series]) -> Result<(), Str
             .axis_desc_style(("sans-serif", 18))
             .y_label_formatter(&|v| {
                 if log_y {
-                    short(10f64.powf(*v))
+                    two_digits(10f64.powf(*v))
                 } else {
                     short(*v)
                 }
             })
-            .x_label_formatter(&|v| short(*v))
+            .x_label_formatter(&|v| {
+                if log_x {
+                    two_digits(10f64.powf(*v))
+                } else {
+                    short(*v)
+                }
+            })
             .draw()
             .map_err(|e| e.to_string())?;
         for s in series {
@@ -177,8 +254,8 @@ pub fn draw(path: &Path, chart: &Chart<'_>, series: &[Series]) -> Result<(), Str
             let pts: Vec<(f64, f64)> = s
                 .points
                 .iter()
-                .filter(|(x, y)| x.is_finite() && y.is_finite() && (!log_y || *y > 0.0))
-                .map(|&(x, y)| (x, tf(y)))
+                .filter(|&&(x, y)| usable(x, y))
+                .map(|&(x, y)| (tx(x), tf(y)))
                 .collect();
             let color = s.color;
             if s.line {
@@ -188,8 +265,10 @@ pub fn draw(path: &Path, chart: &Chart<'_>, series: &[Series]) -> Result<(), Str
                     c.draw_series(LineSeries::new(pts, style))
                 }
                 .map_err(|e| e.to_string())?;
-                anno.label(&s.name)
-                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+                if !s.name.is_empty() {
+                    anno.label(&s.name)
+                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+                }
             } else if s.ring {
                 let ring = ShapeStyle::from(&color).stroke_width(2);
                 let anno = c
@@ -208,9 +287,10 @@ pub fn draw(path: &Path, chart: &Chart<'_>, series: &[Series]) -> Result<(), Str
                     .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled()));
                 if let Some(errors) = &s.errors {
                     let bars = s.points.iter().zip(errors).filter_map(|(&(x, y), &e)| {
-                        let ok =
-                            x.is_finite() && y.is_finite() && e > 0.0 && (!log_y || y - e > 0.0);
-                        ok.then(|| ErrorBar::new_vertical(x, tf(y - e), tf(y), tf(y + e), color, 8))
+                        let ok = usable(x, y) && e > 0.0 && (!log_y || y - e > 0.0);
+                        ok.then(|| {
+                            ErrorBar::new_vertical(tx(x), tf(y - e), tf(y), tf(y + e), color, 8)
+                        })
                     });
                     c.draw_series(bars).map_err(|e| e.to_string())?;
                 }
@@ -220,16 +300,18 @@ pub fn draw(path: &Path, chart: &Chart<'_>, series: &[Series]) -> Result<(), Str
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .label_font(("sans-serif", 16))
-            .position(if chart.legend_left {
-                SeriesLabelPosition::UpperLeft
-            } else {
-                SeriesLabelPosition::UpperRight
+            .position(match chart.legend {
+                Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
+                Legend::UpperMiddle => SeriesLabelPosition::UpperMiddle,
+                Legend::UpperRight => SeriesLabelPosition::UpperRight,
+                Legend::MiddleRight => SeriesLabelPosition::MiddleRight,
+                Legend::LowerLeft => SeriesLabelPosition::LowerLeft,
+                Legend::LowerRight => SeriesLabelPosition::LowerRight,
             })
             .draw()
             .map_err(|e| e.to_string())?;
-        root.present().map_err(|e| e.to_string())?;
     }
-    write_png(path, w, h, buffer)
+    Ok(())
 }
 
 /// Writes an RGB buffer of `w × h` pixels as a PNG file.
@@ -243,6 +325,16 @@ fn bounds(v: &[f64]) -> (f64, f64) {
     let hi = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let pad = ((hi - lo) * 0.06).max(1e-12 * hi.abs().max(1.0));
     (lo - pad, hi + pad)
+}
+
+/// `v` to two significant digits (the ticks of a log axis fall between
+/// powers of ten).
+fn two_digits(v: f64) -> String {
+    if v <= 0.0 || !v.is_finite() {
+        return short(v);
+    }
+    let scale = 10f64.powi(v.log10().floor() as i32 - 1);
+    short((v / scale).round() * scale)
 }
 
 fn short(v: f64) -> String {

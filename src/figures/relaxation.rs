@@ -8,7 +8,7 @@ use serde_json::json;
 
 use super::ensemble::RunRecord;
 use super::plan::{Budget, Point, base, point};
-use super::plot::{COLORS, Chart, Series};
+use super::plot::{COLORS, Chart, Legend, Panel, Series};
 use super::{Figure, Reduced};
 use crate::physics::Params;
 
@@ -103,14 +103,17 @@ impl Figure for Relaxation {
         Ok(Reduced {
             csv,
             json: json!({"figure": self.name(), "rates": rates, "mean_field": "rate (3/2 - δ) G_r A sqrt(T_mf) = H_dr/2 at δ = 1, for every r"}),
-            chart: Chart {
-                title: "Relaxation of T(t) from 4 T_mf at δ = 1",
-                x_label: "t (s)",
-                y_label: "T / T_mf",
-                log_y: true,
-                legend_left: false,
-            },
-            series,
+            panels: vec![Panel {
+                chart: Chart {
+                    title: "Relaxation of T(t) from 4 T_mf at δ = 1",
+                    x_label: "t (s)",
+                    y_label: "T / T_mf",
+                    log_x: false,
+                    log_y: true,
+                    legend: Legend::UpperRight,
+                },
+                series,
+            }],
         })
     }
 }

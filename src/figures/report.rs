@@ -50,10 +50,6 @@ pub fn write_figure(
         &dir.join(format!("{name}.json")),
         &serde_json::to_string_pretty(&json).expect("json"),
     )?;
-    draw(
-        &dir.join(format!("{name}.png")),
-        &reduced.chart,
-        &reduced.series,
-    )?;
+    draw(&dir.join(format!("{name}.png")), &reduced.panels)?;
     Ok(json)
 }

@@ -1,0 +1,141 @@
+//! How α depends on the range of the fit: α against the largest `|v_x|`
+//! (in rms) of the bins fitted, from 3 to 8, both weightings, at the
+//! points where the paper quotes α (Fig. 3: N = 1089, r = 0.9 and
+//! N = 11025, r = 0.95; r = 0.2, N = 1089 for δ = -0.5, -0.25, 0.5). The
+//! runs are those of `fig3` and `alpha-r02`.
+
+use std::fmt::Write as _;
+
+use serde_json::json;
+
+use super::alpha_window::finite;
+use super::distribution::{RANGE, alpha_by, paper_style, pool};
+use super::ensemble::RunRecord;
+use super::plan::{Budget, Point};
+use super::plot::{COLORS, Chart, Legend, Panel, Series};
+use super::{Figure, Reduced, alpha_r02, fig3};
+
+/// The largest `|v_x|/rms` fitted.
+pub const V_MAX: [f64; 11] = [3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0, 6.5, 7.0, 7.5, 8.0];
+
+/// α against the fit's range.
+pub struct AlphaRange;
+
+/// The paper's α at point `p`, if it quotes one.
+fn quoted(p: &Point) -> Option<(f64, f64)> {
+    let prm = &p.params;
+    if prm.r == 0.2 {
+        alpha_r02::PAPER_ALPHA
+            .iter()
+            .find(|q| q.0 == prm.delta)
+            .map(|q| (q.1, q.2))
+    } else {
+        // Fig. 3's labels name N (a smoke budget shrinks the gas itself).
+        let n = if prm.r == 0.9 { 1089 } else { 11025 };
+        (p.label == format!("N={n},r={}", prm.r))
+            .then(|| fig3::PAPER_ALPHA.iter().find(|q| q.0 == prm.r))
+            .flatten()
+            .map(|q| (q.1, q.2))
+    }
+}
+
+impl Figure for AlphaRange {
+    fn name(&self) -> &'static str {
+        "alpha-range"
+    }
+
+    fn points(&self, b: Budget) -> Vec<Point> {
+        let mut v: Vec<Point> = fig3::Fig3
+            .points(b)
+            .into_iter()
+            .filter(|p| quoted(p).is_some())
+            .collect();
+        v.extend(alpha_r02::AlphaR02.points(b));
+        v
+    }
+
+    fn reduce(&self, runs: &[(&Point, Vec<&RunRecord>)]) -> Result<Reduced, String> {
+        let mut csv = String::from(
+            "label,n,r,delta,runs,v_max,alpha,alpha_err,alpha_weighted,alpha_weighted_err,paper_alpha,paper_alpha_err\n",
+        );
+        let mut panels_series = [Vec::new(), Vec::new()];
+        let mut points_json = Vec::new();
+        for (k, (p, records)) in runs.iter().enumerate() {
+            let Some(paper) = quoted(p) else { continue };
+            let prm = &p.params;
+            let (mut u, mut eu, mut w, mut ew) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+            let by_index = |idx: &[usize]| {
+                let chosen: Vec<&RunRecord> = idx.iter().map(|&j| records[j]).collect();
+                pool(&chosen)
+            };
+            for v_max in V_MAX {
+                let Some(fit) = alpha_by(records.len(), by_index, v_max, 3000 + k as u64) else {
+                    continue;
+                };
+                let _ = writeln!(
+                    csv,
+                    "\"{}\",{},{},{},{},{v_max},{},{},{},{},{},{}",
+                    p.label,
+                    prm.n,
+                    prm.r,
+                    prm.delta,
+                    records.len(),
+                    fit.unweighted.0,
+                    fit.unweighted.1,
+                    fit.weighted.0,
+                    fit.weighted.1,
+                    paper.0,
+                    paper.1
+                );
+                points_json.push(json!({"label": p.label, "v_max": v_max,
+                    "alpha_unweighted": paper_style(fit.unweighted.0, fit.unweighted.1),
+                    "alpha_count_weighted": paper_style(fit.weighted.0, fit.weighted.1),
+                    "paper": paper_style(paper.0, paper.1)}));
+                u.push((v_max, fit.unweighted.0));
+                eu.push(finite(fit.unweighted.1));
+                w.push((v_max, fit.weighted.0));
+                ew.push(finite(fit.weighted.1));
+            }
+            let panel = usize::from(prm.r == 0.2);
+            let j = panels_series[panel].len() / 3;
+            let (c, cw) = (COLORS[2 * j % 6], COLORS[(2 * j + 1) % 6]);
+            let s = &mut panels_series[panel];
+            let name = if prm.r == 0.2 {
+                format!("δ = {}", prm.delta)
+            } else {
+                format!("N = {}, r = {}", prm.n, prm.r)
+            };
+            s.push(Series::data(format!("{name}: unweighted"), u, eu, c));
+            s.push(Series::data(format!("{name}: count-weighted"), w, ew, cw));
+            s.push(Series::dashed(
+                format!("{name}: paper {}", paper_style(paper.0, paper.1)),
+                vec![(V_MAX[0], paper.0), (RANGE, paper.0)],
+                c,
+            ));
+        }
+        let [fig3_series, r02_series] = panels_series;
+        let chart = |title| Chart {
+            title,
+            x_label: "largest |v_x| / rms fitted",
+            y_label: "α",
+            log_x: false,
+            log_y: false,
+            legend: Legend::MiddleRight,
+        };
+        Ok(Reduced {
+            csv,
+            json: json!({"figure": self.name(), "points": points_json,
+                "method": "the pooled distributions of fig3 and alpha-r02, fitted over the bins with |v_x|/rms ≤ v_max (and at least 10 counts); bootstrap errors over runs"}),
+            panels: vec![
+                Panel {
+                    chart: chart("α against the fit's range: Fig. 3's quoted points (δ = 1)"),
+                    series: fig3_series,
+                },
+                Panel {
+                    chart: chart("α against the fit's range: r = 0.2, N = 1089"),
+                    series: r02_series,
+                },
+            ],
+        })
+    }
+}
