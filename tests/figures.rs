@@ -183,11 +183,13 @@ fn every_chart_is_written_and_is_not_blank() {
             .filter(|p| p.0.iter().max().unwrap() - p.0.iter().min().unwrap() > 80)
             .count();
         let total = (img.width() * img.height()) as usize;
-        assert!(ink > total / 100, "{name}.png: only {ink} dark pixels");
-        // The smoke gases (400 disks, 3 s) form no clusters to draw.
+        // The smoke gases (400 disks, 3 s) form no clusters to draw: the
+        // panels say so in words.
         if name == "cluster-shape" {
+            assert!(ink > 1000, "{name}.png: blank");
             continue;
         }
+        assert!(ink > total / 100, "{name}.png: only {ink} dark pixels");
         assert!(
             coloured > 200,
             "{name}.png: no data drawn ({coloured} coloured pixels)"
