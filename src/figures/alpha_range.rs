@@ -8,11 +8,10 @@ use std::fmt::Write as _;
 
 use serde_json::json;
 
-use super::alpha_window::finite;
 use super::distribution::{RANGE, alpha_by, paper_style, pool};
 use super::ensemble::RunRecord;
 use super::plan::{Budget, Point};
-use super::plot::{COLORS, Chart, Legend, Panel, Series};
+use super::plot::{COLORS, Chart, Legend, Panel, Series, finite};
 use super::{Figure, Reduced, alpha_r02, fig3};
 
 /// The largest `|v_x|/rms` fitted.

@@ -8,12 +8,12 @@ use std::fmt::Write as _;
 use serde_json::json;
 
 use super::distribution::{Pooled, alpha_by, mean_err, paper_style};
-use super::ensemble::RunRecord;
+use super::ensemble::{RunRecord, timelines};
 use super::fig3::PAPER_ALPHA;
 use super::plan::{Budget, Point, base, point, steady_run};
-use super::plot::{COLORS, Chart, Legend, Panel, Series};
+use super::plot::{COLORS, Chart, Legend, Panel, Series, finite};
 use super::{Figure, Reduced};
-use crate::experiment::timeline::{self, TimelineRecord};
+use crate::experiment::timeline;
 use crate::physics::Params;
 
 /// Simulated time of the runs, s: the gas condenses at about 20-40 s.
@@ -29,25 +29,6 @@ const _: () = assert!(timeline::RANGE == super::distribution::RANGE);
 
 /// α in windows.
 pub struct AlphaWindow;
-
-/// The timelines of `records`, or why they are missing.
-pub(super) fn timelines<'a>(
-    label: &str,
-    records: &[&'a RunRecord],
-) -> Result<Vec<&'a TimelineRecord>, String> {
-    records
-        .iter()
-        .map(|r| {
-            r.timeline.as_ref().ok_or_else(|| {
-                format!(
-                    "{label}: run {} has no timeline (written by an older version): \
-                     delete its folder under runs/ and run the figures again",
-                    r.replica
-                )
-            })
-        })
-        .collect()
-}
 
 impl Figure for AlphaWindow {
     fn name(&self) -> &'static str {
@@ -170,9 +151,4 @@ impl Figure for AlphaWindow {
             ],
         })
     }
-}
-
-/// An error bar, 0 where undefined (one run).
-pub(super) fn finite(e: f64) -> f64 {
-    if e.is_finite() { e } else { 0.0 }
 }

@@ -9,9 +9,8 @@ use std::fmt::Write as _;
 
 use serde_json::json;
 
-use super::alpha_window::timelines;
 use super::distribution::mean_err;
-use super::ensemble::RunRecord;
+use super::ensemble::{RunRecord, timelines};
 use super::plan::{Budget, Point, base, point};
 use super::plot::{COLORS, Chart, Legend, Panel, Series};
 use super::{Figure, Reduced};

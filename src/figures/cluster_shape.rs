@@ -9,12 +9,11 @@ use std::fmt::Write as _;
 
 use serde_json::json;
 
-use super::alpha_window::{finite, timelines};
 use super::cluster_lifetime::lifetime_run;
 use super::distribution::mean_err;
-use super::ensemble::RunRecord;
+use super::ensemble::{RunRecord, timelines};
 use super::plan::{Budget, Point, point};
-use super::plot::{COLORS, Chart, Legend, Panel, Series};
+use super::plot::{COLORS, Chart, Legend, Panel, Series, finite};
 use super::{Figure, Reduced};
 use crate::physics::Params;
 

@@ -65,6 +65,25 @@ pub struct RunRecord {
     pub timeline: Option<TimelineRecord>,
 }
 
+/// The timelines of `records`, or why they are missing.
+pub fn timelines<'a>(
+    label: &str,
+    records: &[&'a RunRecord],
+) -> Result<Vec<&'a TimelineRecord>, String> {
+    records
+        .iter()
+        .map(|r| {
+            r.timeline.as_ref().ok_or_else(|| {
+                format!(
+                    "{label}: run {} has no timeline (written by an older version): \
+                     delete its folder under runs/ and run the figures again",
+                    r.replica
+                )
+            })
+        })
+        .collect()
+}
+
 /// Where unit `u`'s record lives under `dir`.
 pub fn record_path(dir: &Path, u: &Unit) -> PathBuf {
     dir.join("runs")

@@ -347,3 +347,8 @@ fn short(v: f64) -> String {
         format!("{v:.1e}")
     }
 }
+
+/// An error bar, 0 where undefined (one run).
+pub fn finite(e: f64) -> f64 {
+    if e.is_finite() { e } else { 0.0 }
+}

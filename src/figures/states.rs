@@ -8,10 +8,9 @@ use std::fmt::Write as _;
 
 use serde_json::json;
 
-use super::alpha_window::timelines;
 use super::cluster_lifetime::lifetime_run;
 use super::distribution::mean_err;
-use super::ensemble::RunRecord;
+use super::ensemble::{RunRecord, timelines};
 use super::fig2::t_ratios;
 use super::plan::{Budget, Point, base, point};
 use super::plot::{COLORS, Chart, Legend, Panel, Series};
