@@ -104,22 +104,35 @@ impl Figure for AlphaRange {
             } else {
                 format!("N = {}, r = {}", prm.n, prm.r)
             };
+            // The paper's value is the dashed line in the unweighted
+            // colour, one legend entry per panel for all (the legends fit
+            // the gaps).
             s.push(Series::data(format!("{name}: unweighted"), u, eu, c));
             s.push(Series::data(format!("{name}: count-weighted"), w, ew, cw));
             s.push(Series::dashed(
-                format!("{name}: paper {}", paper_style(paper.0, paper.1)),
+                "",
                 vec![(V_MAX[0], paper.0), (RANGE, paper.0)],
                 c,
             ));
         }
+        for s in &mut panels_series {
+            s.push(Series::dashed(
+                "dashed: the paper's α",
+                Vec::new(),
+                COLORS[6],
+            ));
+        }
         let [fig3_series, r02_series] = panels_series;
-        let chart = |title| Chart {
+        // The legends sit in the gaps the data leave: below the paper's
+        // lines and above N = 11025's points (Fig. 3), above δ = -0.5's
+        // unweighted fall (r = 0.2).
+        let chart = |title, legend| Chart {
             title,
             x_label: "largest |v_x| / rms fitted",
             y_label: "α",
             log_x: false,
             log_y: false,
-            legend: Legend::MiddleRight,
+            legend,
         };
         Ok(Reduced {
             csv,
@@ -127,11 +140,17 @@ impl Figure for AlphaRange {
                 "method": "the pooled distributions of fig3 and alpha-r02, fitted over the bins with |v_x|/rms ≤ v_max (and at least 10 counts); bootstrap errors over runs"}),
             panels: vec![
                 Panel {
-                    chart: chart("α against the fit's range: Fig. 3's quoted points (δ = 1)"),
+                    chart: chart(
+                        "α against the fit's range: Fig. 3's quoted points (δ = 1)",
+                        Legend::At(5.0, 0.99),
+                    ),
                     series: fig3_series,
                 },
                 Panel {
-                    chart: chart("α against the fit's range: r = 0.2, N = 1089"),
+                    chart: chart(
+                        "α against the fit's range: r = 0.2, N = 1089",
+                        Legend::At(5.7, 1.68),
+                    ),
                     series: r02_series,
                 },
             ],

@@ -106,7 +106,7 @@ pub const COLORS: [RGBColor; 7] = [
 ];
 
 /// Where a chart's legend goes (inside the plotting area, off the data).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Legend {
     /// Upper left corner.
     UpperLeft,
@@ -120,6 +120,9 @@ pub enum Legend {
     LowerLeft,
     /// Lower right corner.
     LowerRight,
+    /// Its upper left corner at this point of the data `(x, y)` (where no
+    /// corner is free of data).
+    At(f64, f64),
 }
 
 /// A chart's frame.
@@ -296,18 +299,24 @@ fn draw_panel(
                 }
             }
         }
+        let position = match chart.legend {
+            Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
+            Legend::UpperMiddle => SeriesLabelPosition::UpperMiddle,
+            Legend::UpperRight => SeriesLabelPosition::UpperRight,
+            Legend::MiddleRight => SeriesLabelPosition::MiddleRight,
+            Legend::LowerLeft => SeriesLabelPosition::LowerLeft,
+            Legend::LowerRight => SeriesLabelPosition::LowerRight,
+            Legend::At(x, y) => {
+                let (px, py) = c.backend_coord(&(tx(x), tf(y)));
+                let (bx, by) = c.plotting_area().get_base_pixel();
+                SeriesLabelPosition::Coordinate(px - bx, py - by)
+            }
+        };
         c.configure_series_labels()
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .label_font(("sans-serif", 16))
-            .position(match chart.legend {
-                Legend::UpperLeft => SeriesLabelPosition::UpperLeft,
-                Legend::UpperMiddle => SeriesLabelPosition::UpperMiddle,
-                Legend::UpperRight => SeriesLabelPosition::UpperRight,
-                Legend::MiddleRight => SeriesLabelPosition::MiddleRight,
-                Legend::LowerLeft => SeriesLabelPosition::LowerLeft,
-                Legend::LowerRight => SeriesLabelPosition::LowerRight,
-            })
+            .position(position)
             .draw()
             .map_err(|e| e.to_string())?;
     }
