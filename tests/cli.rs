@@ -45,6 +45,11 @@ fn every_bad_parameter_is_rejected_with_its_name_and_range() {
         (&["--v-r", "0"], "--v-r", "(0, ∞)"),
         (&["--delta", "nan"], "--delta", "finite"),
         (&["--sample", "100"], "--sample", "(0, t_end"),
+        (
+            &["--equilibration", "melt"],
+            "--equilibration",
+            "events, monte-carlo",
+        ),
     ];
     for (args, flag, range) in cases {
         let mut all = vec!["run", "--preset", "fig3", "--t-end", "0.1"];

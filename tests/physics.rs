@@ -9,8 +9,9 @@ mod common;
 
 use common::{g_r, henderson, preset, run_ok, t_mf};
 use granular_gas::analysis::goodness::{kolmogorov_tail, ks_test, normal_cdf};
-use granular_gas::experiment::run::{RunError, initial_simulation, run};
+use granular_gas::experiment::run::{RunError, initial_simulation, initial_state, run};
 use granular_gas::physics::initial::{equal_speed_velocities, lattice_positions};
+use granular_gas::physics::params::Equilibration;
 use granular_gas::physics::settings::Settings;
 use granular_gas::physics::{EngineError, Geometry, Params, Simulation};
 use rand::SeedableRng;
@@ -542,4 +543,73 @@ fn engine_matches_brute_force_event_driven_reference() {
         eprintln!("N = {n}: {} collisions agree", reference.collisions);
         assert!(reference.collisions > 2 * n as u64);
     }
+}
+
+#[test]
+fn monte_carlo_start_is_the_hard_disk_fluid() {
+    // N = 256²: large enough for the Monte Carlo start by default. Its
+    // positions must be the equilibrium fluid's, by three independent
+    // numbers: (1) the first collisions come at the Enskog rate with
+    // Henderson's contact value (with Maxwellian velocities uncorrelated with
+    // the positions the initial rate is exactly Enskog's with the true
+    // g(σ), and Henderson's g is good to a few 0.1% at ν = 0.34); the square
+    // lattice, 0.52 diameters apart, has no contacts at all; (2) the
+    // lattice's Bragg peaks are gone (N on the lattice, order 1 in a fluid);
+    // (3) the number of disks in cells of 8 diameters fluctuates nearly as
+    // in the fluid, variance/mean near S(0) from Henderson's equation of
+    // state (0.209 at ν = 0.34), not the lattice's ~0. Sweeps relax density
+    // by diffusion, so the start keeps a little of the lattice's
+    // suppression at this scale (0.19: docs/performance.md); sound removes
+    // it after the start.
+    let p = Params {
+        t0: Some(1.0),
+        ..elastic(65536, 0.34)
+    };
+    assert_eq!(p.equilibration_method(), Equilibration::MonteCarlo);
+    assert_eq!(p.equilibration_time(), 0.0);
+    let s = initial_state(&p).unwrap();
+    let mc = s.start.monte_carlo.expect("sweeps made");
+    assert!(mc.reached, "{mc:?}");
+    let side = p.side();
+    let sigma = 2.0 * p.a;
+    let n = p.n as f64;
+
+    let k = (n.sqrt().ceil()) * std::f64::consts::TAU / side;
+    for g in [[k, 0.0], [0.0, k], [k, k], [k, -k]] {
+        let (re, im) = s.positions.iter().fold((0.0, 0.0), |(re, im), q| {
+            let phase = g[0] * q[0] + g[1] * q[1];
+            (re + phase.cos(), im + phase.sin())
+        });
+        let bragg = (re * re + im * im) / n;
+        assert!(bragg < 20.0, "S{g:?} = {bragg} (the lattice's: {n})");
+    }
+
+    let m = (side / (8.0 * sigma)).floor() as usize;
+    let mut counts = vec![0.0f64; m * m];
+    for q in &s.positions {
+        let c = |x: f64| ((x / side * m as f64) as usize).min(m - 1);
+        counts[c(q[1]) * m + c(q[0])] += 1.0;
+    }
+    let mean = counts.iter().sum::<f64>() / counts.len() as f64;
+    let var = counts.iter().map(|c| (c - mean).powi(2)).sum::<f64>() / counts.len() as f64;
+    let nu = p.nu;
+    let f = nu + nu.powi(3) / 8.0;
+    let h = (1.0 - nu).powi(2);
+    let s0 = h * h / ((1.0 + 3.0 * nu * nu / 8.0) * h + f * 2.0 * (1.0 - nu));
+    assert!(
+        var / mean > 0.8 * s0 && var / mean < 1.4 * s0,
+        "variance/mean {} against S(0) = {s0}",
+        var / mean
+    );
+
+    let mut sim = Simulation::from_vecs(s.geometry, s.positions, s.velocities, s.rng);
+    let omega = g_r(&p) * 1.0f64.sqrt() / 2.0;
+    sim.advance_to(1.0 / omega).unwrap();
+    let expected = n / 2.0; // N ω t / 2 at t = 1/ω
+    let got = sim.tallies().counts.collisions as f64;
+    // ~32768 collisions: Poisson error 0.55%; tolerance 2.5%.
+    assert!(
+        (got / expected - 1.0).abs() < 0.025,
+        "{got} collisions in one mean free time against Enskog's {expected}"
+    );
 }

@@ -3,7 +3,7 @@
 
 use clap::Args;
 
-use crate::physics::params::{PRESETS, Params, Preset};
+use crate::physics::params::{Equilibration, PRESETS, Params, Preset};
 
 /// Flags that set the parameters of a run. A preset sets a base; every flag
 /// given overrides it; what neither sets has the default.
@@ -52,7 +52,13 @@ pub struct SimArgs {
     /// Starting temperature T0 [default: T_mf where a steady state exists, else 1]
     #[arg(long, value_name = "T")]
     pub t0: Option<f64>,
-    /// Elastic, undriven equilibration before switch-on, s [default: 20 mean free times at T0]
+    /// How the disks leave the start lattice: `events` (elastic event-driven
+    /// dynamics for --t-equil, the paper's protocol) or `monte-carlo`
+    /// (hard-disk Metropolis sweeps of the positions until the lattice is
+    /// forgotten, then --t-equil of events) [default: monte-carlo for N >= 65536 below nu = 0.7, else events]
+    #[arg(long, value_name = "METHOD")]
+    pub equilibration: Option<Equilibration>,
+    /// Elastic, undriven event-driven equilibration before switch-on, s [default: 20 mean free times at T0 after events, 0 after monte-carlo]
     #[arg(long = "t-equil", value_name = "SECONDS")]
     pub t_equil: Option<f64>,
     /// Simulated time after switch-on, s [default: 10, or the preset's]
@@ -92,7 +98,7 @@ impl SimArgs {
         macro_rules! set_optional {
             ($($field:ident),*) => { $( if self.$field.is_some() { p.$field = self.$field; } )* };
         }
-        set_optional!(t0, t_equil, sample, transient);
+        set_optional!(t0, equilibration, t_equil, sample, transient);
         Ok(p)
     }
 }
@@ -132,7 +138,7 @@ impl SimArgs {
                 }
             )* };
         }
-        check_optional!(t0 => "--t0", t_equil => "--t-equil", sample => "--sample",
+        check_optional!(t0 => "--t0", equilibration => "--equilibration", t_equil => "--t-equil", sample => "--sample",
             transient => "--transient");
         out
     }

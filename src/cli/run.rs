@@ -207,8 +207,22 @@ fn summary(r: &Report, preset: Option<&str>) -> String {
         p.t_c,
         p.seed
     );
+    let sweeps = match &r.monte_carlo {
+        Some(mc) => format!(
+            "{} Monte Carlo sweeps (acceptance {:.2}, displacement {:.2} diameters rms per axis{}), ",
+            mc.sweeps,
+            mc.acceptance,
+            mc.displacement2.sqrt() / (2.0 * p.a),
+            if mc.reached {
+                ""
+            } else {
+                ", short of the lattice-memory target"
+            }
+        ),
+        None => String::new(),
+    };
     s += &format!(
-        "  box {:.4} m = {:.1} diameters, {} cells per side, {} start at T0 = {:.5}, {:.4} s elastic equilibration\n",
+        "  box {:.4} m = {:.1} diameters, {} cells per side, {} start at T0 = {:.5}, {sweeps}{:.4} s elastic equilibration\n",
         r.derived.side,
         r.derived.side_diameters,
         r.derived.cells_per_side,

@@ -10,6 +10,7 @@ use crate::analysis::blocking::{BlockEstimate, block_average};
 use crate::analysis::histogram::{Histogram, MomentSummary};
 use crate::analysis::stationarity::{Stationarity, stationarity};
 use crate::physics::initial::Lattice;
+use crate::physics::monte_carlo::MonteCarloSummary;
 use crate::physics::params::Params;
 use crate::physics::{EventCounts, GasState, Simulation, theory};
 
@@ -114,6 +115,9 @@ pub struct Report {
     pub collisions: u64,
     /// Collisions during equilibration.
     pub equilibration_collisions: u64,
+    /// The Monte Carlo sweeps that melted the start lattice
+    /// ([`crate::physics::params::Equilibration::MonteCarlo`]), if any.
+    pub monte_carlo: Option<MonteCarloSummary>,
     /// Wall-clock time of the whole run, s (every segment of a resumed run).
     pub wall_s: f64,
     /// The part of `wall_s` spent in the engine: building the gas,
@@ -298,6 +302,7 @@ impl RunState<Simulation> {
         let RunState {
             params,
             lattice,
+            monte_carlo,
             sim,
             on,
             trace,
@@ -337,6 +342,7 @@ impl RunState<Simulation> {
             t_end: params.t_end,
             collisions: after_on.counts.collisions,
             equilibration_collisions: on.counts.collisions,
+            monte_carlo,
             wall_s,
             engine_wall_s,
             analysis_wall_s: (wall_s - engine_wall_s).max(0.0),

@@ -3,7 +3,9 @@
 //! disks):
 //!
 //! 1. disks on a lattice with Maxwellian velocities at `T0`, zero momentum;
-//! 2. elastic, undriven equilibration for `t_equil` (melts the lattice);
+//! 2. the lattice melted: elastic, undriven dynamics for `t_equil`, or in
+//!    large gases hard-disk Monte Carlo sweeps of the positions
+//!    ([`Equilibration`], [`crate::physics::monte_carlo`]);
 //! 3. dissipation (`r`, TC model) and driving switch on ([`Settings`]); the
 //!    clock restarts at 0;
 //! 4. the temperature is sampled every `sample` seconds up to `t_end`; after
@@ -26,7 +28,8 @@ use super::dynamics::Dynamics;
 use crate::analysis::histogram::{Histogram, Moments};
 use crate::analysis::structure::{HexaticOrder, crystalline_fraction};
 use crate::physics::initial::{InitError, Lattice, lattice_positions, maxwellian_velocities};
-use crate::physics::params::{ParamError, Params};
+use crate::physics::monte_carlo::{self, MonteCarloSummary};
+use crate::physics::params::{Equilibration, ParamError, Params};
 use crate::physics::settings::Settings;
 use crate::physics::soft_disks::SoftError;
 use crate::physics::{EngineError, GasState, Geometry, Simulation};
@@ -109,10 +112,22 @@ pub struct TraceRow {
     pub injected: f64,
 }
 
-/// The initial state of `params` (validated): lattice positions (m),
-/// Maxwellian velocities (m/s) at the starting temperature, the geometry,
-/// and the generator that goes on to drive the kicks. Both dynamics, the
-/// engine and the soft disks, start from it.
+/// How a gas started: the lattice its disks were put on and, where Monte
+/// Carlo sweeps melted it, what they did.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Start {
+    /// The lattice the disks start on.
+    pub lattice: Lattice,
+    /// The sweeps ([`Equilibration::MonteCarlo`]); none after a plain
+    /// lattice start.
+    pub monte_carlo: Option<MonteCarloSummary>,
+}
+
+/// The initial state of `params` (validated): positions (m) on the start
+/// lattice, or after Monte Carlo sweeps from it, Maxwellian velocities
+/// (m/s) at the starting temperature, the geometry, and the generator that
+/// goes on to drive the kicks. Both dynamics, the engine and the soft
+/// disks, start from it.
 pub struct InitialState {
     /// Positions, m.
     pub positions: Vec<[f64; 2]>,
@@ -120,9 +135,9 @@ pub struct InitialState {
     pub velocities: Vec<[f64; 2]>,
     /// Box, radius, mass, reference speed.
     pub geometry: Geometry,
-    /// The lattice the disks start on.
-    pub lattice: Lattice,
-    /// The random stream after the velocities were drawn.
+    /// The lattice and the sweeps.
+    pub start: Start,
+    /// The random stream after the velocities (and the sweeps) drew from it.
     pub rng: Pcg64Mcg,
 }
 
@@ -130,27 +145,32 @@ pub struct InitialState {
 pub fn initial_state(params: &Params) -> Result<InitialState, RunError> {
     params.validate()?;
     let side = params.side();
-    let (positions, lattice) = lattice_positions(params.n, side, 2.0 * params.a)?;
+    let (mut positions, lattice) = lattice_positions(params.n, side, 2.0 * params.a)?;
     let mut rng = Pcg64Mcg::seed_from_u64(params.seed);
     let velocities =
         maxwellian_velocities(params.n, params.start_temperature(), params.v_r, &mut rng);
+    let monte_carlo = (params.equilibration_method() == Equilibration::MonteCarlo)
+        .then(|| monte_carlo::equilibrate(&mut positions, side, 2.0 * params.a, &mut rng));
     let geometry = params.geometry();
     Ok(InitialState {
         positions,
         velocities,
         geometry,
-        lattice,
+        start: Start {
+            lattice,
+            monte_carlo,
+        },
         rng,
     })
 }
 
 /// Builds the initial simulation of `params` (validated) from its
 /// [`InitialState`].
-pub fn initial_simulation(params: &Params) -> Result<(Simulation, Lattice), RunError> {
+pub fn initial_simulation(params: &Params) -> Result<(Simulation, Start), RunError> {
     let s = initial_state(params)?;
     Ok((
         Simulation::from_vecs(s.geometry, s.positions, s.velocities, s.rng),
-        s.lattice,
+        s.start,
     ))
 }
 
@@ -178,6 +198,7 @@ pub fn equilibrate_and_switch_on<D: Dynamics>(
 pub fn resolved(params: &Params) -> Params {
     Params {
         t0: Some(params.start_temperature()),
+        equilibration: Some(params.equilibration_method()),
         t_equil: Some(params.equilibration_time()),
         sample: Some(params.sample_interval()),
         transient: Some(params.transient_time()),
@@ -253,6 +274,9 @@ pub struct RunState<D: Dynamics = Simulation> {
     /// Parameters, defaults resolved.
     pub params: Params,
     pub(super) lattice: Lattice,
+    /// The Monte Carlo sweeps of the start, if any.
+    #[serde(default)]
+    pub(super) monte_carlo: Option<MonteCarloSummary>,
     /// The gas.
     pub sim: D,
     /// Tallies at switch-on.
@@ -298,8 +322,8 @@ impl RunState<Simulation> {
             .into());
         }
         let params = resolved(params);
-        let (sim, lattice) = initial_simulation(&params)?;
-        Self::start_with(params, lattice, sim, started, progress)
+        let (sim, start) = initial_simulation(&params)?;
+        Self::start_with(params, start, sim, started, progress)
     }
 }
 
@@ -309,7 +333,7 @@ impl<D: Dynamics> RunState<D> {
     /// time until now counts as the engine's).
     pub fn start_with(
         params: Params,
-        lattice: Lattice,
+        start: Start,
         mut sim: D,
         started: Instant,
         progress: &mut dyn FnMut(Progress),
@@ -346,7 +370,8 @@ impl<D: Dynamics> RunState<D> {
         let window = (params.transient_time() <= 0.0).then_some((0.0, on));
         Ok(RunState {
             params,
-            lattice,
+            lattice: start.lattice,
+            monte_carlo: start.monte_carlo,
             sim,
             on,
             e_initial,

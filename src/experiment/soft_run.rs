@@ -113,7 +113,7 @@ pub fn run_soft(params: &Params, settings: SoftSettings) -> Result<SoftReport, S
         &start.velocities,
         start.rng,
     );
-    let mut run = RunState::start_with(params, start.lattice, sim, started, &mut |_| {})
+    let mut run = RunState::start_with(params, start.start, sim, started, &mut |_| {})
         .map_err(SoftRunError::from_run)?;
     run.drive(&mut [], &mut |_| {})
         .map_err(SoftRunError::from_run)?;

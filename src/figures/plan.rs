@@ -104,6 +104,9 @@ impl Point {
                 key.push_str(&format!("-{name}{v}"));
             }
         }
+        if let Some(e) = p.equilibration {
+            key.push_str(&format!("-eq{e}"));
+        }
         key
     }
 }

@@ -589,6 +589,9 @@ impl Simulation {
         let now = self.time;
         let mut pending = std::mem::take(&mut self.pending);
         pending.clear();
+        // At once: growing by doubling would copy it and, at 10⁶ disks,
+        // leave the old copies' 12 MB in the heap (peak memory).
+        pending.reserve_exact(self.disks.len());
         for i in 0..self.disks.len() {
             let (crossing, axis) = self.next_crossing(&Mover::of(&self.disks[i]));
             self.disks[i].crossing_axis = axis;

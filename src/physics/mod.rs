@@ -9,6 +9,7 @@ pub mod driving;
 pub mod engine;
 pub mod initial;
 pub mod live;
+pub mod monte_carlo;
 mod neighbours;
 pub mod params;
 pub mod queue;

@@ -30,6 +30,65 @@ pub const MAX_DISKS: usize = 50_000_000;
 /// how dilute a box of N disks can be.
 pub const MAX_CELLS: f64 = 134_217_728.0;
 
+/// Gases of at least this many disks, below [`MONTE_CARLO_MAX_NU`], start
+/// from Monte Carlo sweeps by default: there an event-driven equilibration
+/// of 20 mean free times costs more than a second and grows faster than N
+/// (the engine's cost per collision rises with N, `docs/performance.md`).
+pub const MONTE_CARLO_MIN_DISKS: usize = 65_536;
+/// Above this area fraction hard disks order (the fluid–hexatic transition
+/// is at ν ≈ 0.70) and sweeps do not carry them away from the lattice, so
+/// the default there stays the event-driven equilibration.
+pub const MONTE_CARLO_MAX_NU: f64 = 0.7;
+
+/// How the disks leave their start lattice before switch-on.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Equilibration {
+    /// Elastic, undriven event-driven dynamics for `t_equil` (20 mean free
+    /// times by default): the paper's protocol.
+    Events,
+    /// Hard-disk Metropolis sweeps of the positions until the lattice is
+    /// forgotten ([`super::monte_carlo`]), then `t_equil` of events (none by
+    /// default). The same equilibrium, sampled without collisions.
+    MonteCarlo,
+}
+
+impl Equilibration {
+    /// Both, with their names on the command line.
+    pub const ALL: [(Equilibration, &'static str); 2] = [
+        (Equilibration::Events, "events"),
+        (Equilibration::MonteCarlo, "monte-carlo"),
+    ];
+
+    /// The name on the command line.
+    pub fn name(self) -> &'static str {
+        Self::ALL
+            .iter()
+            .find(|(e, _)| *e == self)
+            .map(|(_, n)| *n)
+            .expect("listed")
+    }
+}
+
+impl fmt::Display for Equilibration {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Equilibration {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Self::ALL
+            .iter()
+            .find(|(_, n)| *n == s)
+            .map(|(e, _)| *e)
+            .ok_or_else(|| {
+                format!("unknown equilibration {s:?}; it is one of: events, monte-carlo")
+            })
+    }
+}
+
 /// All parameters of one run. Times in s, lengths in m, speeds in m/s,
 /// rates in s⁻¹, mass in kg; temperatures in the paper's units `T = E/(N m v_r²)`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -63,8 +122,15 @@ pub struct Params {
     pub seed: u64,
     /// Starting temperature; `None`: T_mf where a steady state exists, else 1.
     pub t0: Option<f64>,
-    /// Elastic, undriven equilibration before switch-on, s; `None`: 20 mean
-    /// free times at the starting temperature (about 20 collisions per disk).
+    /// How the lattice start is equilibrated; `None`: Monte Carlo sweeps for
+    /// a fluid of at least [`MONTE_CARLO_MIN_DISKS`] disks, else events
+    /// ([`Params::equilibration_method`]).
+    #[serde(default)]
+    pub equilibration: Option<Equilibration>,
+    /// Elastic, undriven event-driven equilibration before switch-on, s;
+    /// `None`: 20 mean free times at the starting temperature (about 20
+    /// collisions per disk) after a lattice start, 0 after Monte Carlo
+    /// sweeps.
     pub t_equil: Option<f64>,
     /// Simulated time after switch-on, s.
     pub t_end: f64,
@@ -94,6 +160,7 @@ impl Default for Params {
             t_c: 1e-5,
             seed: 1,
             t0: None,
+            equilibration: None,
             t_equil: None,
             t_end: 10.0,
             sample: None,
@@ -307,9 +374,26 @@ impl Params {
             .unwrap_or(1.0)
     }
 
-    /// Equilibration time: `t_equil`, else 20 Enskog mean free times at the
-    /// starting temperature, s.
+    /// The equilibration used: `equilibration`, else
+    /// [`Equilibration::MonteCarlo`] for at least [`MONTE_CARLO_MIN_DISKS`]
+    /// disks below ν = [`MONTE_CARLO_MAX_NU`], else [`Equilibration::Events`].
+    pub fn equilibration_method(&self) -> Equilibration {
+        self.equilibration.unwrap_or(
+            if self.n >= MONTE_CARLO_MIN_DISKS && self.nu < MONTE_CARLO_MAX_NU {
+                Equilibration::MonteCarlo
+            } else {
+                Equilibration::Events
+            },
+        )
+    }
+
+    /// Event-driven equilibration time: `t_equil`, else 20 Enskog mean free
+    /// times at the starting temperature after a lattice start and none after
+    /// Monte Carlo sweeps, s.
     pub fn equilibration_time(&self) -> f64 {
+        if self.t_equil.is_none() && self.equilibration_method() == Equilibration::MonteCarlo {
+            return 0.0;
+        }
         self.t_equil.unwrap_or_else(|| {
             let omega = self
                 .mean_field()
@@ -473,6 +557,38 @@ mod tests {
                 .validate()
                 .unwrap_or_else(|e| panic!("{}: {e}", p.name));
         }
+    }
+
+    #[test]
+    fn large_fluids_start_from_monte_carlo_and_the_rest_from_events() {
+        let at = |n, nu| Params {
+            n,
+            nu,
+            ..Params::default()
+        };
+        assert_eq!(at(1089, 0.34).equilibration_method(), Equilibration::Events);
+        let large = at(MONTE_CARLO_MIN_DISKS, 0.34);
+        assert_eq!(large.equilibration_method(), Equilibration::MonteCarlo);
+        assert_eq!(large.equilibration_time(), 0.0);
+        let more = Params {
+            t_equil: Some(0.5),
+            ..large.clone()
+        };
+        assert_eq!(more.equilibration_time(), 0.5);
+        assert_eq!(
+            at(MONTE_CARLO_MIN_DISKS, 0.75).equilibration_method(),
+            Equilibration::Events
+        );
+        let asked = Params {
+            equilibration: Some(Equilibration::Events),
+            ..large
+        };
+        assert!(asked.equilibration_time() > 0.0);
+        for (e, name) in Equilibration::ALL {
+            assert_eq!(name.parse::<Equilibration>(), Ok(e));
+            assert_eq!(e.to_string(), name);
+        }
+        assert!("melt".parse::<Equilibration>().is_err());
     }
 
     #[test]

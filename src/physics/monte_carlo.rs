@@ -1,0 +1,347 @@
+//! Hard-disk Metropolis Monte Carlo of positions: the equilibrium
+//! configuration of the elastic gas, for starting large gases.
+//!
+//! In equilibrium the positions of elastic hard disks are distributed
+//! uniformly over the configurations without overlap, independently of the
+//! velocities, which are Maxwellian. Moves of one disk at a time by a
+//! uniform step in `[-s, s]²`, accepted when the disk then overlaps none,
+//! leave that distribution invariant; sweeps of them melt the start lattice
+//! into the hard-disk fluid without any collision being processed. A sweep
+//! visits the disks in the order of their cells, and the disks are stored
+//! in that order, so it reads memory almost in sequence: about 50 ns a disk
+//! at 10⁶ disks, where an event-driven collision costs about 2.5 µs
+//! (`docs/performance.md`). The run driver uses it for large gases
+//! ([`Equilibration::MonteCarlo`]).
+//!
+//! **When the lattice is forgotten.** The start lattice's Bragg peaks, of
+//! wave number at least `k = 2π/b` (`b = L/√N`, the spacing of the square
+//! lattice of this density; a triangular lattice's are larger), fade as
+//! `N exp(-k² s²)` for displacements of variance `s²` per axis from the
+//! sites. The sweeps stop once the measured mean square displacement per
+//! axis reaches `ln(N / LATTICE_MEMORY) / k²`, where the peaks are below
+//! [`LATTICE_MEMORY`] of a fluid's structure factor, which is about 1 there:
+//! 1.1 diameters² at ν = 0.34 and N = 10⁶, about 20 sweeps. The contact
+//! value of the pair distribution, which sets the collision frequency, is
+//! local and relaxes within a few sweeps.
+//!
+//! [`Equilibration::MonteCarlo`]: super::params::Equilibration::MonteCarlo
+
+use rand::{Rng, RngExt};
+use serde::{Deserialize, Serialize};
+
+/// Largest share of a fluid's structure factor the start lattice's Bragg
+/// peaks may keep when the sweeps stop.
+pub const LATTICE_MEMORY: f64 = 1e-2;
+/// The step adapts after each sweep to keep the acceptance in this band.
+const ACCEPTANCE_BAND: (f64, f64) = (0.3, 0.5);
+/// First step, in diameters.
+const FIRST_STEP_DIAMETERS: f64 = 0.25;
+/// Largest step, in diameters.
+const MAX_STEP_DIAMETERS: f64 = 0.5;
+/// At most this many sweeps: a solid (ν above about 0.7) does not wander
+/// from its lattice, and the summary then says the target was not reached.
+pub const MAX_SWEEPS: u32 = 400;
+
+/// What the sweeps did.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MonteCarloSummary {
+    /// Sweeps made (each tries to move every disk once).
+    pub sweeps: u32,
+    /// Share of the moves accepted, over all sweeps.
+    pub acceptance: f64,
+    /// The last sweep's step: its largest move per axis, m.
+    pub step: f64,
+    /// Mean square displacement per axis from the start, m².
+    pub displacement2: f64,
+    /// The displacement the sweeps aim for (module docs), m².
+    pub target_displacement2: f64,
+    /// Whether the target was reached within [`MAX_SWEEPS`].
+    pub reached: bool,
+}
+
+/// Mean square displacement per axis after which the start lattice's Bragg
+/// peaks are below [`LATTICE_MEMORY`] (module docs), m².
+pub fn target_displacement2(n: usize, side: f64) -> f64 {
+    let b = side / (n as f64).sqrt();
+    let k = std::f64::consts::TAU / b;
+    (n as f64 / LATTICE_MEMORY).ln() / (k * k)
+}
+
+/// Sweeps of Metropolis moves over the disks at `positions` (m, in the
+/// periodic box `[0, side)²`, no two closer than `sigma`) until they have
+/// forgotten the start lattice (module docs) or [`MAX_SWEEPS`] are made.
+/// `positions` comes back in the order of the last sweep's cells (row by
+/// row), which keeps a simulation built from it local in memory; which disk
+/// is which does not matter in an equilibrium whose velocities are drawn
+/// independently.
+///
+/// Panics if the box is not wider than three diameters
+/// ([`super::params::Params::validate`] rejects such input first).
+pub fn equilibrate(
+    positions: &mut Vec<[f64; 2]>,
+    side: f64,
+    sigma: f64,
+    rng: &mut impl Rng,
+) -> MonteCarloSummary {
+    assert!(side > 3.0 * sigma, "box of {side} m under three diameters");
+    let n = positions.len();
+    let target = target_displacement2(n, side);
+    let mut gas = Sweeper::new(std::mem::take(positions));
+    let mut step = FIRST_STEP_DIAMETERS * sigma;
+    let (mut tried, mut accepted) = (0u64, 0u64);
+    let mut sweeps = 0;
+    let mut displacement2 = 0.0;
+    let mut last_step = 0.0;
+    while sweeps < MAX_SWEEPS && displacement2 < target {
+        // Cells at least σ + 2s wide, at least three per side.
+        step = step.min(0.5 * (side / 3.0 - sigma) * (1.0 - 1e-9));
+        let m = ((side / (sigma + 2.0 * step)).floor() as usize).max(3);
+        let got = gas.sweep(side, sigma, m, step, rng);
+        last_step = step;
+        sweeps += 1;
+        tried += n as u64;
+        accepted += got;
+        let rate = got as f64 / n as f64;
+        if rate > ACCEPTANCE_BAND.1 {
+            step = (step * 1.2).min(MAX_STEP_DIAMETERS * sigma);
+        } else if rate < ACCEPTANCE_BAND.0 {
+            step *= 0.8;
+        }
+        displacement2 = gas.mean_square_displacement() / 2.0;
+    }
+    gas.wrap(side);
+    *positions = gas.positions;
+    MonteCarloSummary {
+        sweeps,
+        acceptance: accepted as f64 / tried.max(1) as f64,
+        step: last_step,
+        displacement2,
+        target_displacement2: target,
+        reached: displacement2 >= target,
+    }
+}
+
+/// The disks of the sweeps, stored in the order of their cells.
+struct Sweeper {
+    /// Positions, m, in `[0, side)`.
+    positions: Vec<[f64; 2]>,
+    /// Displacement from the start, m (unwrapped).
+    displacement: Vec<[f64; 2]>,
+    /// First disk of each cell, and one past the last: `m² + 1` entries.
+    starts: Vec<u32>,
+    /// Working space of the counting sort.
+    cell_of: Vec<u32>,
+    spare_positions: Vec<[f64; 2]>,
+    spare_displacement: Vec<[f64; 2]>,
+}
+
+impl Sweeper {
+    fn new(positions: Vec<[f64; 2]>) -> Self {
+        let n = positions.len();
+        Sweeper {
+            positions,
+            displacement: vec![[0.0; 2]; n],
+            starts: Vec::new(),
+            cell_of: Vec::new(),
+            spare_positions: Vec::new(),
+            spare_displacement: Vec::new(),
+        }
+    }
+
+    fn mean_square_displacement(&self) -> f64 {
+        self.displacement
+            .iter()
+            .map(|d| d[0] * d[0] + d[1] * d[1])
+            .sum::<f64>()
+            / self.displacement.len() as f64
+    }
+
+    /// Sorts the disks into `m × m` cells, row by row (a counting sort).
+    fn sort_into_cells(&mut self, side: f64, m: usize) {
+        self.wrap(side);
+        let n = self.positions.len();
+        let scale = m as f64 / side;
+        let cell = |x: f64| ((x * scale) as usize).min(m - 1);
+        self.cell_of.clear();
+        self.cell_of.extend(
+            self.positions
+                .iter()
+                .map(|p| (cell(p[1]) * m + cell(p[0])) as u32),
+        );
+        self.starts.clear();
+        self.starts.resize(m * m + 1, 0);
+        for &c in &self.cell_of {
+            self.starts[c as usize + 1] += 1;
+        }
+        for c in 0..m * m {
+            self.starts[c + 1] += self.starts[c];
+        }
+        self.spare_positions.resize(n, [0.0; 2]);
+        self.spare_displacement.resize(n, [0.0; 2]);
+        // `starts[c]` runs ahead as cell c fills and ends at `starts[c + 1]`'s
+        // old value; shifted back below.
+        for i in 0..n {
+            let c = self.cell_of[i] as usize;
+            let k = self.starts[c] as usize;
+            self.starts[c] += 1;
+            self.spare_positions[k] = self.positions[i];
+            self.spare_displacement[k] = self.displacement[i];
+        }
+        for c in (1..=m * m).rev() {
+            self.starts[c] = self.starts[c - 1];
+        }
+        self.starts[0] = 0;
+        std::mem::swap(&mut self.positions, &mut self.spare_positions);
+        std::mem::swap(&mut self.displacement, &mut self.spare_displacement);
+    }
+
+    /// One sweep: every disk, cell by cell, tries one move of up to `step`
+    /// per axis. The cells, `side / m ≥ σ + 2 step` wide, are those of the
+    /// sweep's start: a disk and any disk it may overlap after both moved
+    /// once are in neighbouring cells. Positions are wrapped back into the
+    /// box only by the next sort, so within a sweep a neighbour's image is
+    /// its position shifted by the box where its cell is across the edge.
+    /// Returns the moves accepted.
+    fn sweep(&mut self, side: f64, sigma: f64, m: usize, step: f64, rng: &mut impl Rng) -> u64 {
+        debug_assert!(m >= 3 && side / m as f64 >= sigma + 2.0 * step);
+        self.sort_into_cells(side, m);
+        let sigma2 = sigma * sigma;
+        let mut accepted = 0;
+        // Per neighbouring column span: (first cell, one past the last
+        // cell, x shift); one contiguous span inside the box, two at its
+        // left and right edges.
+        let spans = |cx: usize| -> ([(usize, usize, f64); 2], usize) {
+            if cx == 0 {
+                ([(m - 1, m, -side), (0, 2, 0.0)], 2)
+            } else if cx == m - 1 {
+                ([(m - 2, m, 0.0), (0, 1, side)], 2)
+            } else {
+                ([(cx - 1, cx + 2, 0.0), (0, 0, 0.0)], 1)
+            }
+        };
+        for cy in 0..m {
+            let rows = [
+                ((cy + m - 1) % m, if cy == 0 { -side } else { 0.0 }),
+                (cy, 0.0),
+                ((cy + 1) % m, if cy == m - 1 { side } else { 0.0 }),
+            ];
+            for cx in 0..m {
+                let (cols, k) = spans(cx);
+                let own = cy * m + cx;
+                for i in self.starts[own] as usize..self.starts[own + 1] as usize {
+                    let d = [
+                        step * (2.0 * rng.random::<f64>() - 1.0),
+                        step * (2.0 * rng.random::<f64>() - 1.0),
+                    ];
+                    let p = self.positions[i];
+                    let q = [p[0] + d[0], p[1] + d[1]];
+                    let blocked = rows.iter().any(|&(row, sy)| {
+                        cols[..k].iter().any(|&(c0, c1, sx)| {
+                            let (a, b) = (
+                                self.starts[row * m + c0] as usize,
+                                self.starts[row * m + c1] as usize,
+                            );
+                            self.positions[a..b].iter().zip(a..b).any(|(o, j)| {
+                                let dx = q[0] - (o[0] + sx);
+                                let dy = q[1] - (o[1] + sy);
+                                dx * dx + dy * dy < sigma2 && j != i
+                            })
+                        })
+                    });
+                    if !blocked {
+                        self.positions[i] = q;
+                        let s = &mut self.displacement[i];
+                        *s = [s[0] + d[0], s[1] + d[1]];
+                        accepted += 1;
+                    }
+                }
+            }
+        }
+        accepted
+    }
+
+    /// Every position back into `[0, side)`.
+    fn wrap(&mut self, side: f64) {
+        // A position is at most a step (under half the box) outside it.
+        let wrap = |x: f64| {
+            if x < 0.0 {
+                // `x + side` of a tiny negative `x` rounds to `side` itself
+                let w = x + side;
+                if w < side { w } else { 0.0 }
+            } else if x >= side {
+                x - side
+            } else {
+                x
+            }
+        };
+        for p in &mut self.positions {
+            *p = [wrap(p[0]), wrap(p[1])];
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::initial::lattice_positions;
+    use rand::SeedableRng;
+
+    fn min_distance2(p: &[[f64; 2]], side: f64) -> f64 {
+        let mut best = f64::INFINITY;
+        for i in 0..p.len() {
+            for j in 0..i {
+                let mut dx = (p[i][0] - p[j][0]).abs();
+                let mut dy = (p[i][1] - p[j][1]).abs();
+                dx = dx.min(side - dx);
+                dy = dy.min(side - dy);
+                best = best.min(dx * dx + dy * dy);
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn sweeps_keep_disks_apart_and_reach_the_target() {
+        let n = 900;
+        let sigma = 2.0;
+        let side = (n as f64 * std::f64::consts::PI / 0.34).sqrt();
+        let (mut p, _) = lattice_positions(n, side, sigma).unwrap();
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(3);
+        let s = equilibrate(&mut p, side, sigma, &mut rng);
+        assert_eq!(p.len(), n);
+        assert!(s.reached && s.displacement2 >= s.target_displacement2);
+        assert!(s.sweeps > 3 && s.sweeps < 100, "{s:?}");
+        assert!(s.acceptance > 0.2 && s.acceptance < 0.7, "{s:?}");
+        assert!(min_distance2(&p, side) >= sigma * sigma);
+        assert!(
+            p.iter()
+                .all(|q| (0.0..side).contains(&q[0]) && (0.0..side).contains(&q[1]))
+        );
+    }
+
+    #[test]
+    fn a_box_of_three_cells_still_sweeps() {
+        // 3.6 diameters wide: the step shrinks to 0.1 σ to fit three cells.
+        let sigma = 1.0;
+        let side = 3.6;
+        let mut p = vec![[0.5, 0.5], [1.6, 0.5], [0.5, 1.6], [2.7, 2.7]];
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(1);
+        let s = equilibrate(&mut p, side, sigma, &mut rng);
+        assert!(s.reached && s.step <= 0.1 * sigma, "{s:?}");
+        assert!(min_distance2(&p, side) >= sigma * sigma);
+    }
+
+    #[test]
+    fn a_solid_keeps_its_lattice_and_says_so() {
+        // ν = 0.85, a triangular lattice 1.7% wider than a diameter: no disk
+        // wanders a lattice spacing.
+        let n = 400;
+        let sigma = 2.0;
+        let side = (n as f64 * std::f64::consts::PI / 0.85).sqrt();
+        let (mut p, _) = lattice_positions(n, side, sigma).unwrap();
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(2);
+        let s = equilibrate(&mut p, side, sigma, &mut rng);
+        assert!(!s.reached && s.sweeps == MAX_SWEEPS, "{s:?}");
+        assert!(min_distance2(&p, side) >= sigma * sigma);
+    }
+}
