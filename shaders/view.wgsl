@@ -9,8 +9,9 @@ struct View {
     // pixels per box unit (for the 1-pixel anti-aliasing ramp)
     pixels_per_unit: f32,
     _pad0: f32,
-    _pad1: f32,
-    _pad2: f32,
+    // the box's top left corner in the target's pixels, whole pixels
+    // (density.wgsl reads its image texel by texel from there)
+    image_origin: vec2<f32>,
 };
 
 @group(0) @binding(0) var<uniform> view: View;

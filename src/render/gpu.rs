@@ -39,7 +39,6 @@ pub struct DiskRenderer {
     viewport: [f32; 4],
     image_pipeline: wgpu::RenderPipeline,
     image_layout: wgpu::BindGroupLayout,
-    sampler: wgpu::Sampler,
     image: Option<ImageTexture>,
     density: DensityImage,
     /// Whether the last prepared scene is drawn as its density image.
@@ -57,7 +56,7 @@ impl DiskRenderer {
             label: Some("view"),
             entries: &[wgpu::BindGroupLayoutEntry {
                 binding: 0,
-                visibility: wgpu::ShaderStages::VERTEX,
+                visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
                 ty: wgpu::BindingType::Buffer {
                     ty: wgpu::BufferBindingType::Uniform,
                     has_dynamic_offset: false,
@@ -102,12 +101,6 @@ impl DiskRenderer {
         });
         let (image_pipeline, image_layout) =
             Self::image_pipeline(device, format, &bind_group_layout);
-        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
-            label: Some("density image"),
-            mag_filter: wgpu::FilterMode::Nearest,
-            min_filter: wgpu::FilterMode::Nearest,
-            ..Default::default()
-        });
         let capacity = 1024;
         DiskRenderer {
             pipeline,
@@ -121,7 +114,6 @@ impl DiskRenderer {
             viewport: [0.0; 4],
             image_pipeline,
             image_layout,
-            sampler,
             image: None,
             density: DensityImage::default(),
             image_mode: false,
@@ -141,24 +133,16 @@ impl DiskRenderer {
         });
         let image_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("density image"),
-            entries: &[
-                wgpu::BindGroupLayoutEntry {
-                    binding: 0,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture {
-                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                        view_dimension: wgpu::TextureViewDimension::D2,
-                        multisampled: false,
-                    },
-                    count: None,
+            entries: &[wgpu::BindGroupLayoutEntry {
+                binding: 0,
+                visibility: wgpu::ShaderStages::FRAGMENT,
+                ty: wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable: false },
+                    view_dimension: wgpu::TextureViewDimension::D2,
+                    multisampled: false,
                 },
-                wgpu::BindGroupLayoutEntry {
-                    binding: 1,
-                    visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-                    count: None,
-                },
-            ],
+                count: None,
+            }],
         });
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("density image"),
@@ -207,16 +191,10 @@ impl DiskRenderer {
             let bind_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("density image"),
                 layout: &self.image_layout,
-                entries: &[
-                    wgpu::BindGroupEntry {
-                        binding: 0,
-                        resource: wgpu::BindingResource::TextureView(&view),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 1,
-                        resource: wgpu::BindingResource::Sampler(&self.sampler),
-                    },
-                ],
+                entries: &[wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: wgpu::BindingResource::TextureView(&view),
+                }],
             });
             self.image = Some(ImageTexture {
                 texture,
@@ -317,11 +295,13 @@ impl DiskRenderer {
     ) {
         let [ax, ay, aw, ah] = area;
         let (w, h) = (aw.max(1) as f64, ah.max(1) as f64);
-        queue.write_buffer(
-            &self.view_buffer,
-            0,
-            bytemuck::bytes_of(&view.uniform(w, h)),
-        );
+        let mut uniform = view.uniform(w, h);
+        let corner = view.to_pixels([0.0, 1.0], w, h);
+        uniform.image_origin = [
+            (ax as f64 + corner[0]).round() as f32,
+            (ay as f64 + corner[1]).round() as f32,
+        ];
+        queue.write_buffer(&self.view_buffer, 0, bytemuck::bytes_of(&uniform));
         let pixels_per_unit = view.pixels_per_unit(w, h);
         let side = pixels_per_unit.round().max(1.0);
         self.image_mode = draws_as_image(scene, pixels_per_unit)

@@ -31,8 +31,13 @@ pub struct ViewUniform {
     pub offset: [f32; 2],
     /// Pixels per box unit.
     pub pixels_per_unit: f32,
-    /// Padding to 32 bytes.
-    pub pad: [f32; 3],
+    /// Padding (WGSL aligns the next field to 8 bytes).
+    pub pad: f32,
+    /// Top left corner of the box in the render target's pixels, whole
+    /// pixels: where the density image's texel (0, 0) is drawn
+    /// (`shaders/density.wgsl`). Set by the renderer, which knows the
+    /// viewport's place in the target.
+    pub image_origin: [f32; 2],
 }
 
 /// A rectangle in pixels, origin top left.
@@ -63,7 +68,8 @@ impl View {
             scale: [sx as f32, sy as f32],
             offset: [(-self.center[0] * sx) as f32, (-self.center[1] * sy) as f32],
             pixels_per_unit: s as f32,
-            pad: [0.0; 3],
+            pad: 0.0,
+            image_origin: [0.0; 2],
         }
     }
 
