@@ -122,6 +122,19 @@ fn disks_under_a_pixel_are_drawn_as_a_density_image_that_covers_nu() {
         "left half covered {left}, ν {nu}"
     );
     assert!(mean(128, 256) < 1e-9, "the white half has ink");
+    // The same renderer, a new scene (the right half black): painted anew,
+    // not the image it kept of the last one; and the same scene again, kept.
+    let flipped: Vec<[f32; 4]> = pos
+        .iter()
+        .map(|p| if p[0] < 0.5 { WHITE } else { BLACK })
+        .collect();
+    let other = Scene::new(1.0, radius, &pos, &flipped, WHITE, WHITE);
+    for _ in 0..2 {
+        let img = g
+            .render(&mut r, &other, &View::default(), 256, 256)
+            .unwrap();
+        assert!(ink(&img, 64, 128) < 1e-9 && ink(&img, 192, 128) > 0.1);
+    }
     // A small gas at the same size stays circles.
     let few = Scene::new(1.0, radius, &pos[..1000], &colors[..1000], WHITE, WHITE);
     g.render(&mut r, &few, &View::default(), 256, 256).unwrap();

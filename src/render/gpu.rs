@@ -43,6 +43,8 @@ pub struct DiskRenderer {
     density: DensityImage,
     /// Whether the last prepared scene is drawn as its density image.
     image_mode: bool,
+    /// The scene revision and size in the density image now.
+    painted: Option<(u64, u32)>,
 }
 
 impl DiskRenderer {
@@ -117,6 +119,7 @@ impl DiskRenderer {
             image: None,
             density: DensityImage::default(),
             image_mode: false,
+            painted: None,
         }
     }
 
@@ -307,7 +310,13 @@ impl DiskRenderer {
         self.image_mode = draws_as_image(scene, pixels_per_unit)
             && side <= device.limits().max_texture_dimension_2d as f64;
         if self.image_mode {
-            self.upload_image(device, queue, scene, side as u32);
+            // Painting is a pass over every disk: only for a scene (or a
+            // size) not painted yet, not at every frame that shows it.
+            let key = (scene.revision(), side as u32);
+            if self.painted != Some(key) {
+                self.upload_image(device, queue, scene, side as u32);
+                self.painted = Some(key);
+            }
             self.count = 0;
         } else {
             self.upload_instances(device, queue, scene);

@@ -2,7 +2,12 @@
 //! colours, and the periodic images of disks that cross the box edge. No
 //! physics and no GPU here.
 
+use std::sync::atomic::{AtomicU64, Ordering};
+
 use bytemuck::{Pod, Zeroable};
+
+/// Source of [`Scene::revision`]s.
+static REVISIONS: AtomicU64 = AtomicU64::new(0);
 
 /// One instance for the GPU (32 bytes): a disk, or the filled box square.
 /// Box units: the box is `[0, 1]²`. f32 only here, the physics stays f64.
@@ -23,7 +28,7 @@ pub struct Instance {
 pub type Rgba = [f32; 4];
 
 /// A picture of disks in a periodic square box.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct Scene {
     /// Colour of the box interior.
     pub background: Rgba,
@@ -33,6 +38,9 @@ pub struct Scene {
     pub instances: Vec<Instance>,
     /// Disks given (without periodic images).
     pub disks: usize,
+    /// Different for every scene made (a clone keeps it), so that a
+    /// renderer can tell a scene it has already drawn from a new one.
+    revision: u64,
 }
 
 impl Scene {
@@ -88,7 +96,13 @@ impl Scene {
             surround,
             instances,
             disks: positions.len(),
+            revision: REVISIONS.fetch_add(1, Ordering::Relaxed),
         }
+    }
+
+    /// Which scene this is: no two scenes made share it (clones do).
+    pub fn revision(&self) -> u64 {
+        self.revision
     }
 }
 
