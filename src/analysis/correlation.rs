@@ -8,6 +8,61 @@
 
 use std::collections::VecDeque;
 
+/// What both autocorrelations keep: the last snapshots, newest first, and
+/// per lag `k` the sum over every pair of snapshots `k` apart of their
+/// product (`products[0]`: each snapshot with itself).
+#[derive(Clone, Debug)]
+struct LagSums<T> {
+    past: VecDeque<Vec<T>>,
+    products: Vec<f64>,
+    pairs: Vec<u64>,
+}
+
+impl<T> LagSums<T> {
+    /// For lags `0..lags` (at least one).
+    fn new(lags: usize) -> Self {
+        let lags = lags.max(1);
+        LagSums {
+            past: VecDeque::with_capacity(lags),
+            products: vec![0.0; lags],
+            pairs: vec![0; lags],
+        }
+    }
+
+    fn lags(&self) -> usize {
+        self.products.len()
+    }
+
+    /// An empty buffer for the next snapshot: the oldest one's memory once
+    /// no lag reaches it any more.
+    fn spare(&mut self) -> Vec<T> {
+        let mut v = if self.past.len() == self.lags() {
+            self.past.pop_back().expect("full")
+        } else {
+            Vec::new()
+        };
+        v.clear();
+        v
+    }
+
+    /// Adds snapshot `now`, `product` of two snapshots giving their sum
+    /// over sites.
+    fn add(&mut self, now: Vec<T>, product: impl Fn(&[T], &[T]) -> f64) {
+        self.products[0] += product(&now, &now);
+        self.pairs[0] += 1;
+        for (k, old) in self.past.iter().enumerate() {
+            self.products[k + 1] += product(&now, old);
+            self.pairs[k + 1] += 1;
+        }
+        self.past.push_front(now);
+    }
+
+    /// The mean product at lag `k`, where some pair is that far apart.
+    fn mean(&self, k: usize) -> Option<f64> {
+        (self.pairs[k] > 0).then(|| self.products[k] / self.pairs[k] as f64)
+    }
+}
+
 /// Normalised autocorrelation of a binary label carried by each of `n`
 /// particles (1 = in a cluster):
 ///
@@ -20,13 +75,8 @@ use std::collections::VecDeque;
 /// (1 → 0), `C(τ) = exp(-(a + b) τ)` exactly.
 #[derive(Clone, Debug)]
 pub struct LabelAutocorrelation {
-    lags: usize,
-    /// The last snapshots, newest first, 64 labels a word.
-    past: VecDeque<Vec<u64>>,
-    /// Σ over snapshot pairs of `Σ_i c_i(t) c_i(t + k dt)`, per lag k.
-    products: Vec<f64>,
-    /// Pairs of snapshots per lag.
-    pairs: Vec<u64>,
+    /// Snapshots 64 labels a word; products are the labelled pairs.
+    sums: LagSums<u64>,
     /// Σ over snapshots of the labelled count, and the snapshots.
     labelled: f64,
     snapshots: u64,
@@ -36,12 +86,8 @@ pub struct LabelAutocorrelation {
 impl LabelAutocorrelation {
     /// For `n` particles and lags `0..lags` (at least one).
     pub fn new(n: usize, lags: usize) -> Self {
-        let lags = lags.max(1);
         LabelAutocorrelation {
-            lags,
-            past: VecDeque::with_capacity(lags),
-            products: vec![0.0; lags],
-            pairs: vec![0; lags],
+            sums: LagSums::new(lags),
             labelled: 0.0,
             snapshots: 0,
             n,
@@ -55,30 +101,18 @@ impl LabelAutocorrelation {
     /// If the snapshot does not have `n` labels.
     pub fn add(&mut self, labels: impl ExactSizeIterator<Item = bool>) {
         assert_eq!(labels.len(), self.n, "one label per particle");
-        let words = self.n.div_ceil(64);
-        let mut bits = if self.past.len() == self.lags {
-            self.past.pop_back().expect("full")
-        } else {
-            Vec::new()
-        };
-        bits.clear();
-        bits.resize(words, 0);
+        let mut bits = self.sums.spare();
+        bits.resize(self.n.div_ceil(64), 0);
         for (i, on) in labels.enumerate() {
             bits[i / 64] |= (on as u64) << (i % 64);
         }
         let count: u32 = bits.iter().map(|w| w.count_ones()).sum();
-        self.products[0] += count as f64;
-        self.pairs[0] += 1;
-        for (k, old) in self.past.iter().enumerate() {
-            let both: u32 = bits
-                .iter()
-                .zip(old)
-                .map(|(a, b)| (a & b).count_ones())
-                .sum();
-            self.products[k + 1] += both as f64;
-            self.pairs[k + 1] += 1;
-        }
-        self.past.push_front(bits);
+        self.sums.add(bits, |a, b| {
+            a.iter()
+                .zip(b)
+                .map(|(x, y)| (x & y).count_ones())
+                .sum::<u32>() as f64
+        });
         self.labelled += count as f64;
         self.snapshots += 1;
     }
@@ -101,12 +135,13 @@ impl LabelAutocorrelation {
     pub fn normalised(&self) -> Vec<f64> {
         let phi = self.mean();
         let spread = phi - phi * phi;
-        (0..self.lags)
+        let s = &self.sums;
+        (0..s.lags())
             .map(|k| {
-                if self.pairs[k] == 0 || spread <= 0.0 {
+                if s.pairs[k] == 0 || spread <= 0.0 {
                     return f64::NAN;
                 }
-                let m = self.products[k] / (self.pairs[k] as f64 * self.n as f64);
+                let m = s.products[k] / (s.pairs[k] as f64 * self.n as f64);
                 (m - phi * phi) / spread
             })
             .collect()
@@ -121,22 +156,16 @@ impl LabelAutocorrelation {
 /// count), averaged over sites and snapshot pairs.
 #[derive(Clone, Debug)]
 pub struct FieldAutocorrelation {
-    lags: usize,
-    past: VecDeque<Vec<f64>>,
-    products: Vec<f64>,
-    pairs: Vec<u64>,
+    /// Snapshots of `δρ`.
+    sums: LagSums<f64>,
     m: usize,
 }
 
 impl FieldAutocorrelation {
     /// For fields of `m` sites and lags `0..lags` (at least one).
     pub fn new(m: usize, lags: usize) -> Self {
-        let lags = lags.max(1);
         FieldAutocorrelation {
-            lags,
-            past: VecDeque::with_capacity(lags),
-            products: vec![0.0; lags],
-            pairs: vec![0; lags],
+            sums: LagSums::new(lags),
             m,
         }
     }
@@ -148,36 +177,20 @@ impl FieldAutocorrelation {
     pub fn add(&mut self, field: &[f64]) {
         assert_eq!(field.len(), self.m, "one value per site");
         let mean = field.iter().sum::<f64>() / self.m.max(1) as f64;
-        let mut d = if self.past.len() == self.lags {
-            self.past.pop_back().expect("full")
-        } else {
-            Vec::new()
-        };
-        d.clear();
+        let mut d = self.sums.spare();
         d.extend(field.iter().map(|x| x - mean));
-        self.products[0] += d.iter().map(|x| x * x).sum::<f64>();
-        self.pairs[0] += 1;
-        for (k, old) in self.past.iter().enumerate() {
-            self.products[k + 1] += d.iter().zip(old).map(|(a, b)| a * b).sum::<f64>();
-            self.pairs[k + 1] += 1;
-        }
-        self.past.push_front(d);
+        self.sums
+            .add(d, |a, b| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>());
     }
 
     /// `C(k)` for `k = 0..lags` (NaN where no pair is that far apart yet
     /// or the field never varied).
     pub fn normalised(&self) -> Vec<f64> {
-        let zero = if self.pairs[0] > 0 {
-            self.products[0] / self.pairs[0] as f64
-        } else {
-            0.0
-        };
-        (0..self.lags)
-            .map(|k| {
-                if self.pairs[k] == 0 || zero <= 0.0 {
-                    return f64::NAN;
-                }
-                self.products[k] / self.pairs[k] as f64 / zero
+        let zero = self.sums.mean(0).unwrap_or(0.0);
+        (0..self.sums.lags())
+            .map(|k| match self.sums.mean(k) {
+                Some(c) if zero > 0.0 => c / zero,
+                _ => f64::NAN,
             })
             .collect()
     }
