@@ -39,7 +39,12 @@ const FIRST_STEP_DIAMETERS: f64 = 0.25;
 /// Largest step, in diameters.
 const MAX_STEP_DIAMETERS: f64 = 0.5;
 /// At most this many sweeps: a solid (ν above about 0.7) does not wander
-/// from its lattice, and the summary then says the target was not reached.
+/// from its lattice, and dense fluids diffuse slowly (N = 65536 reaches the
+/// target in 41 sweeps at ν = 0.34 and 129 at 0.5, not in 400 at 0.6); the
+/// summary then says the target was not reached. (At ν = 0.6 the 20 mean
+/// free times of the event-driven equilibration move the disks less still:
+/// a mean square displacement of about half a diameter², Enskog's
+/// self-diffusion.)
 pub const MAX_SWEEPS: u32 = 400;
 
 /// What the sweeps did.
