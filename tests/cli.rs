@@ -129,9 +129,13 @@ fn json_has_every_documented_key_and_files_are_whole() {
         "z",
         "tc_activations",
         "max_overlap",
+        "monte_carlo",
     ] {
         assert!(v.get(key).is_some(), "missing key {key}");
     }
+    // 1089 disks start from events: no sweeps.
+    assert!(v["monte_carlo"].is_null());
+    assert_eq!(v["params"]["equilibration"], "events");
     for key in [
         "n", "nu", "r", "delta", "h_dr", "f_dr", "a", "m", "v_r", "t_c", "seed", "t0",
     ] {
