@@ -98,9 +98,10 @@ pub fn equilibrate(
     let mut displacement2 = 0.0;
     let mut last_step = 0.0;
     while sweeps < MAX_SWEEPS && displacement2 < target {
-        // Cells at least σ + 2s wide, at least three per side.
+        // Cells at least σ + 2s wide (a margin against the rounding of the
+        // division), at least three per side.
         step = step.min(0.5 * (side / 3.0 - sigma) * (1.0 - 1e-9));
-        let m = ((side / (sigma + 2.0 * step)).floor() as usize).max(3);
+        let m = ((side / ((sigma + 2.0 * step) * (1.0 + 1e-12))).floor() as usize).max(3);
         let got = gas.sweep(side, sigma, m, step, rng);
         last_step = step;
         sweeps += 1;
