@@ -4,15 +4,34 @@ use serde::Serialize;
 
 /// Histogram of a real variable over `[lo, hi)` in equal bins, counting the
 /// samples that fall outside.
-#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
+#[derive(Clone, Debug, Serialize, serde::Deserialize)]
 pub struct Histogram {
     lo: f64,
     hi: f64,
-    /// `(hi - lo) / bins`, kept (a division saved per sample).
+    /// `(hi - lo) / bins`.
     width: f64,
+    /// `bins / (hi - lo)`, by which a sample's offset is multiplied (a
+    /// division per sample was most of the time a sample of 10⁶ disks
+    /// took); 0 until the first sample after deserialising.
+    #[serde(skip)]
+    per_unit: f64,
     counts: Vec<u64>,
     below: u64,
     above: u64,
+}
+
+/// Equal when the range and every count are (whatever is cached).
+impl PartialEq for Histogram {
+    fn eq(&self, o: &Self) -> bool {
+        (
+            self.lo,
+            self.hi,
+            self.width,
+            &self.counts,
+            self.below,
+            self.above,
+        ) == (o.lo, o.hi, o.width, &o.counts, o.below, o.above)
+    }
 }
 
 impl Histogram {
@@ -23,10 +42,15 @@ impl Histogram {
             lo,
             hi,
             width: (hi - lo) / bins as f64,
+            per_unit: Self::per_unit_of(lo, hi, bins),
             counts: vec![0; bins],
             below: 0,
             above: 0,
         }
+    }
+
+    fn per_unit_of(lo: f64, hi: f64, bins: usize) -> f64 {
+        bins as f64 / (hi - lo)
     }
 
     /// Adds one sample.
@@ -37,8 +61,11 @@ impl Histogram {
         } else if x >= self.hi {
             self.above += 1;
         } else {
+            if self.per_unit == 0.0 {
+                self.per_unit = Self::per_unit_of(self.lo, self.hi, self.counts.len());
+            }
             let last = self.counts.len() - 1;
-            let k = ((x - self.lo) / self.width) as usize;
+            let k = ((x - self.lo) * self.per_unit) as usize;
             self.counts[k.min(last)] += 1;
         }
     }
