@@ -447,12 +447,14 @@ impl Worker {
             Some(speed) => t0 + speed * elapsed.as_secs_f64().min(0.1),
             None => {
                 // aim at `budget` of work from the recent collision rate
+                // (the running temperature: a sum over the disks here cost
+                // the thread a pass over 64 MB per slice at 10⁶ disks)
                 let per_second = self.collisions_per_s.max(1e5);
                 let n = self.params.n as f64;
                 let rate = self
                     .params
                     .mean_field()
-                    .collision_frequency(sim.temperature().max(1e-300))
+                    .collision_frequency(sim.running_temperature().max(1e-300))
                     * n
                     / 2.0;
                 let dt = per_second * budget.as_secs_f64() / rate.max(1e-300);
