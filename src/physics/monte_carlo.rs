@@ -8,8 +8,8 @@
 //! leave that distribution invariant; sweeps of them melt the start lattice
 //! into the hard-disk fluid without any collision being processed. A sweep
 //! visits the disks in the order of their cells, and the disks are stored
-//! in that order, so it reads memory almost in sequence: about 50 ns a disk
-//! at 10⁶ disks, where an event-driven collision costs about 2.5 µs
+//! in that order, so it reads memory almost in sequence: about 65 ns a disk
+//! at 10⁶ disks, where an event-driven collision costs 2.5-3 µs
 //! (`docs/performance.md`). The run driver uses it for large gases
 //! ([`Equilibration::MonteCarlo`]).
 //!
@@ -20,7 +20,7 @@
 //! sites. The sweeps stop once the measured mean square displacement per
 //! axis reaches `ln(N / LATTICE_MEMORY) / k²`, where the peaks are below
 //! [`LATTICE_MEMORY`] of a fluid's structure factor, which is about 1 there:
-//! 1.1 diameters² at ν = 0.34 and N = 10⁶, about 20 sweeps. The contact
+//! 1.1 diameters² at ν = 0.34 and N = 10⁶, 49 sweeps (3.3 s). The contact
 //! value of the pair distribution, which sets the collision frequency, is
 //! local and relaxes within a few sweeps.
 //!
