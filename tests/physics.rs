@@ -559,7 +559,7 @@ fn monte_carlo_start_is_the_hard_disk_fluid() {
     // in the fluid, variance/mean near S(0) from Henderson's equation of
     // state (0.209 at ν = 0.34), not the lattice's ~0. Sweeps relax density
     // by diffusion, so the start keeps a little of the lattice's
-    // suppression at this scale (0.19: docs/performance.md); sound removes
+    // suppression at this scale (0.18: docs/performance.md); sound removes
     // it after the start.
     let p = Params {
         t0: Some(1.0),

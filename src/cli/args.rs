@@ -138,7 +138,15 @@ impl SimArgs {
                 }
             )* };
         }
-        check_optional!(t0 => "--t0", equilibration => "--equilibration", t_equil => "--t-equil", sample => "--sample",
+        // A checkpoint holds its run's resolved method; one from before the
+        // method was a parameter holds none, and its run used events.
+        let theirs = p.equilibration.unwrap_or(Equilibration::Events);
+        if let Some(e) = self.equilibration
+            && e != theirs
+        {
+            out.push(format!("--equilibration {e} (the checkpoint has {theirs})"));
+        }
+        check_optional!(t0 => "--t0", t_equil => "--t-equil", sample => "--sample",
             transient => "--transient");
         out
     }

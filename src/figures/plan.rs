@@ -104,8 +104,11 @@ impl Point {
                 key.push_str(&format!("-{name}{v}"));
             }
         }
-        if let Some(e) = p.equilibration {
-            key.push_str(&format!("-eq{e}"));
+        // The method when it is not the events of every stored run so far
+        // (a large fluid's default, or asked for).
+        let method = p.equilibration_method();
+        if p.equilibration.is_some() || method != crate::physics::params::Equilibration::Events {
+            key.push_str(&format!("-eq{method}"));
         }
         key
     }

@@ -7,8 +7,12 @@
 //! uniform step in `[-s, s]²`, accepted when the disk then overlaps none,
 //! leave that distribution invariant; sweeps of them melt the start lattice
 //! into the hard-disk fluid without any collision being processed. A sweep
-//! visits the disks in the order of their cells, and the disks are stored
-//! in that order, so it reads memory almost in sequence: about 65 ns a disk
+//! visits the disks cell by cell, of a grid laid at a random offset, each
+//! cell's disks in a random order, and refuses moves out of a disk's cell,
+//! so that the order of the moves never depends on the positions and the
+//! sweep as a whole keeps the distribution exactly ([`Sweeper::sweep`]).
+//! The disks are stored in cell order, so a sweep reads memory almost in
+//! sequence: about 70 ns a disk
 //! at 10⁶ disks, where an event-driven collision costs 2.5-3 µs
 //! (`docs/performance.md`). The run driver uses it for large gases
 //! ([`Equilibration::MonteCarlo`]).
@@ -20,7 +24,7 @@
 //! sites. The sweeps stop once the measured mean square displacement per
 //! axis reaches `ln(N / LATTICE_MEMORY) / k²`, where the peaks are below
 //! [`LATTICE_MEMORY`] of a fluid's structure factor, which is about 1 there:
-//! 1.1 diameters² at ν = 0.34 and N = 10⁶, 49 sweeps (3.3 s). The contact
+//! 1.1 diameters² at ν = 0.34 and N = 10⁶, 68 sweeps (4.8 s). The contact
 //! value of the pair distribution, which sets the collision frequency, is
 //! local and relaxes within a few sweeps.
 //!
@@ -40,7 +44,7 @@ const FIRST_STEP_DIAMETERS: f64 = 0.25;
 const MAX_STEP_DIAMETERS: f64 = 0.5;
 /// At most this many sweeps: a solid (ν above about 0.7) does not wander
 /// from its lattice, and dense fluids diffuse slowly (N = 65536 reaches the
-/// target in 41 sweeps at ν = 0.34 and 129 at 0.5, not in 400 at 0.6); the
+/// target in 57 sweeps at ν = 0.34 and 198 at 0.5, not in 400 at 0.6); the
 /// summary then says the target was not reached. (At ν = 0.6 the 20 mean
 /// free times of the event-driven equilibration move the disks less still:
 /// a mean square displacement of about half a diameter², Enskog's
@@ -115,8 +119,7 @@ pub fn equilibrate(
         }
         displacement2 = gas.mean_square_displacement() / 2.0;
     }
-    gas.wrap(side);
-    *positions = gas.positions;
+    *positions = gas.into_positions(side);
     MonteCarloSummary {
         sweeps,
         acceptance: accepted as f64 / tried.max(1) as f64,
@@ -129,8 +132,10 @@ pub fn equilibrate(
 
 /// The disks of the sweeps, stored in the order of their cells.
 struct Sweeper {
-    /// Positions, m, in `[0, side)`.
+    /// Positions relative to the grid's corner `origin`, m, in `[0, side)`.
     positions: Vec<[f64; 2]>,
+    /// The corner of the last sweep's grid, m (box coordinates).
+    origin: [f64; 2],
     /// Displacement from the start, m (unwrapped).
     displacement: Vec<[f64; 2]>,
     /// First disk of each cell, and one past the last: `m² + 1` entries.
@@ -146,6 +151,7 @@ impl Sweeper {
         let n = positions.len();
         Sweeper {
             positions,
+            origin: [0.0; 2],
             displacement: vec![[0.0; 2]; n],
             starts: Vec::new(),
             cell_of: Vec::new(),
@@ -162,12 +168,19 @@ impl Sweeper {
             / self.displacement.len() as f64
     }
 
-    /// Sorts the disks into `m × m` cells, row by row (a counting sort).
-    fn sort_into_cells(&mut self, side: f64, m: usize) {
-        self.wrap(side);
+    /// Lays a grid of `m × m` cells with its corner at `origin` (box
+    /// coordinates) and sorts the disks into it, row by row (a counting
+    /// sort). Positions are kept relative to the grid's corner, wrapped into
+    /// `[0, side)`, so that each cell is a plain square of them.
+    fn sort_into_cells(&mut self, side: f64, m: usize, origin: [f64; 2]) {
         let n = self.positions.len();
+        let shift = [origin[0] - self.origin[0], origin[1] - self.origin[1]];
+        self.origin = origin;
+        for p in &mut self.positions {
+            *p = [wrap(p[0] - shift[0], side), wrap(p[1] - shift[1], side)];
+        }
         let scale = m as f64 / side;
-        let cell = |x: f64| ((x * scale) as usize).min(m - 1);
+        let cell = |u: f64| ((u * scale) as usize).min(m - 1);
         self.cell_of.clear();
         self.cell_of.extend(
             self.positions
@@ -201,20 +214,53 @@ impl Sweeper {
         std::mem::swap(&mut self.displacement, &mut self.spare_displacement);
     }
 
-    /// One sweep: every disk, cell by cell, tries one move of up to `step`
-    /// per axis. The cells, `side / m ≥ σ + 2 step` wide, are those of the
-    /// sweep's start: a disk and any disk it may overlap after both moved
-    /// once are in neighbouring cells. Positions are wrapped back into the
-    /// box only by the next sort, so within a sweep a neighbour's image is
-    /// its position shifted by the box where its cell is across the edge.
+    /// The positions in box coordinates, in `[0, side)`.
+    fn into_positions(mut self, side: f64) -> Vec<[f64; 2]> {
+        let o = self.origin;
+        for p in &mut self.positions {
+            *p = [wrap(p[0] + o[0], side), wrap(p[1] + o[1], side)];
+        }
+        self.positions
+    }
+
+    /// One sweep over a grid of `m × m` cells (`side / m ≥ σ + 2 step`)
+    /// laid at a random offset: cell by cell, the disks of each cell in a
+    /// random order, every disk tries one move of up to `step` per axis,
+    /// refused when it would leave its cell or overlap another disk. So
+    /// every move is as likely as its reverse (detailed balance), no move
+    /// changes which disks a cell holds, and the order of the moves depends
+    /// on nothing but that partition and fresh random numbers: the sweep as
+    /// a whole leaves the equilibrium distribution unchanged, exactly, which
+    /// a visiting order read from the positions would not guarantee. The
+    /// random offset lets disks change cells from sweep to sweep. A disk
+    /// overlaps only disks of the 3 × 3 cells around its own; since every
+    /// disk stays in its cell, a neighbouring cell across the grid's edge
+    /// is seen through one periodic image, the box added or subtracted.
     /// Returns the moves accepted.
     fn sweep(&mut self, side: f64, sigma: f64, m: usize, step: f64, rng: &mut impl Rng) -> u64 {
         debug_assert!(m >= 3 && side / m as f64 >= sigma + 2.0 * step);
-        self.sort_into_cells(side, m);
+        let w = side / m as f64;
+        let origin = [
+            wrap(w * rng.random::<f64>(), side),
+            wrap(w * rng.random::<f64>(), side),
+        ];
+        self.sort_into_cells(side, m, origin);
+        // a random order within each cell (Fisher-Yates over its slots)
+        for c in 0..m * m {
+            let (a, b) = (self.starts[c] as usize, self.starts[c + 1] as usize);
+            for k in (a + 1..b).rev() {
+                let j = a + rng.random_range(0..=k - a);
+                self.positions.swap(k, j);
+                self.displacement.swap(k, j);
+            }
+        }
+        let scale = m as f64 / side;
+        let cell = |u: f64| ((u * scale) as usize).min(m - 1);
+        let inside = |u: f64, c: usize| u >= 0.0 && u < side && cell(u) == c;
         let sigma2 = sigma * sigma;
         let mut accepted = 0;
         // Per neighbouring column span: (first cell, one past the last
-        // cell, x shift); one contiguous span inside the box, two at its
+        // cell, x shift); one contiguous span inside the grid, two at its
         // left and right edges.
         let spans = |cx: usize| -> ([(usize, usize, f64); 2], usize) {
             if cx == 0 {
@@ -241,6 +287,9 @@ impl Sweeper {
                     ];
                     let p = self.positions[i];
                     let q = [p[0] + d[0], p[1] + d[1]];
+                    if !(inside(q[0], cx) && inside(q[1], cy)) {
+                        continue;
+                    }
                     let blocked = rows.iter().any(|&(row, sy)| {
                         cols[..k].iter().any(|&(c0, c1, sx)| {
                             let (a, b) = (
@@ -265,24 +314,19 @@ impl Sweeper {
         }
         accepted
     }
+}
 
-    /// Every position back into `[0, side)`.
-    fn wrap(&mut self, side: f64) {
-        // A position is at most a step (under half the box) outside it.
-        let wrap = |x: f64| {
-            if x < 0.0 {
-                // `x + side` of a tiny negative `x` rounds to `side` itself
-                let w = x + side;
-                if w < side { w } else { 0.0 }
-            } else if x >= side {
-                x - side
-            } else {
-                x
-            }
-        };
-        for p in &mut self.positions {
-            *p = [wrap(p[0]), wrap(p[1])];
-        }
+/// `x` (m, at most a box outside `[0, side)`) back into `[0, side)`.
+#[inline]
+fn wrap(x: f64, side: f64) -> f64 {
+    if x < 0.0 {
+        // `x + side` of a tiny negative `x` rounds to `side` itself
+        let w = x + side;
+        if w < side { w } else { 0.0 }
+    } else if x >= side {
+        x - side
+    } else {
+        x
     }
 }
 
