@@ -152,23 +152,30 @@ fn remove_mean_and_rescale(v: &mut [[f64; 2]], t: f64, v_r: f64) {
     }
 }
 
+/// The smallest squared distance between two of the points `p` in the
+/// periodic box of side `side`, by every pair (for tests of starts).
+#[cfg(test)]
+pub(crate) fn min_distance2(p: &[[f64; 2]], side: f64) -> f64 {
+    let mut best = f64::INFINITY;
+    for i in 0..p.len() {
+        for j in 0..i {
+            let mut dx = (p[i][0] - p[j][0]).abs();
+            let mut dy = (p[i][1] - p[j][1]).abs();
+            dx = dx.min(side - dx);
+            dy = dy.min(side - dy);
+            best = best.min(dx * dx + dy * dy);
+        }
+    }
+    best
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use rand::SeedableRng;
 
     fn min_distance(p: &[[f64; 2]], side: f64) -> f64 {
-        let mut best = f64::INFINITY;
-        for i in 0..p.len() {
-            for j in 0..i {
-                let mut dx = (p[i][0] - p[j][0]).abs();
-                let mut dy = (p[i][1] - p[j][1]).abs();
-                dx = dx.min(side - dx);
-                dy = dy.min(side - dy);
-                best = best.min((dx * dx + dy * dy).sqrt());
-            }
-        }
-        best
+        min_distance2(p, side).sqrt()
     }
 
     #[test]

@@ -333,31 +333,23 @@ fn wrap(x: f64, side: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::physics::initial::lattice_positions;
+    use crate::physics::initial::{lattice_positions, min_distance2};
     use rand::SeedableRng;
 
-    fn min_distance2(p: &[[f64; 2]], side: f64) -> f64 {
-        let mut best = f64::INFINITY;
-        for i in 0..p.len() {
-            for j in 0..i {
-                let mut dx = (p[i][0] - p[j][0]).abs();
-                let mut dy = (p[i][1] - p[j][1]).abs();
-                dx = dx.min(side - dx);
-                dy = dy.min(side - dy);
-                best = best.min(dx * dx + dy * dy);
-            }
-        }
-        best
+    /// `n` disks of diameter `sigma` at area fraction `nu` on their start
+    /// lattice, swept with seed `seed`: the box, the positions and the summary.
+    fn melt(n: usize, nu: f64, sigma: f64, seed: u64) -> (f64, Vec<[f64; 2]>, MonteCarloSummary) {
+        let side = (n as f64 * std::f64::consts::PI / nu).sqrt();
+        let (mut p, _) = lattice_positions(n, side, sigma).unwrap();
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(seed);
+        let s = equilibrate(&mut p, side, sigma, &mut rng);
+        (side, p, s)
     }
 
     #[test]
     fn sweeps_keep_disks_apart_and_reach_the_target() {
-        let n = 900;
-        let sigma = 2.0;
-        let side = (n as f64 * std::f64::consts::PI / 0.34).sqrt();
-        let (mut p, _) = lattice_positions(n, side, sigma).unwrap();
-        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(3);
-        let s = equilibrate(&mut p, side, sigma, &mut rng);
+        let (n, sigma) = (900, 2.0);
+        let (side, p, s) = melt(n, 0.34, sigma, 3);
         assert_eq!(p.len(), n);
         assert!(s.reached && s.displacement2 >= s.target_displacement2);
         assert!(s.sweeps > 3 && s.sweeps < 100, "{s:?}");
@@ -385,12 +377,8 @@ mod tests {
     fn a_solid_keeps_its_lattice_and_says_so() {
         // ν = 0.85, a triangular lattice 1.7% wider than a diameter: no disk
         // wanders a lattice spacing.
-        let n = 400;
         let sigma = 2.0;
-        let side = (n as f64 * std::f64::consts::PI / 0.85).sqrt();
-        let (mut p, _) = lattice_positions(n, side, sigma).unwrap();
-        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(2);
-        let s = equilibrate(&mut p, side, sigma, &mut rng);
+        let (side, p, s) = melt(400, 0.85, sigma, 2);
         assert!(!s.reached && s.sweeps == MAX_SWEEPS, "{s:?}");
         assert!(min_distance2(&p, side) >= sigma * sigma);
     }
