@@ -37,12 +37,7 @@ impl Figure for AlphaR02 {
 
     fn reduce(&self, runs: &[(&Point, Vec<&RunRecord>)]) -> Result<Reduced, String> {
         let (csv, json, mut series) = alpha_curves(self.name(), runs, |p| p.delta);
-        series.push(Series::data(
-            "paper",
-            PAPER_ALPHA.iter().map(|p| (p.0, p.1)).collect(),
-            PAPER_ALPHA.iter().map(|p| p.2).collect(),
-            COLORS[6],
-        ));
+        series.push(Series::triples("paper", &PAPER_ALPHA, COLORS[6]));
         series.push(Series::dashed(
             "large-velocity theory (3 - 2δ)/2",
             vec![(-0.5, 2.0), (0.5, 1.0)],

@@ -119,14 +119,7 @@ impl Figure for Fig2 {
                         continue;
                     }
                     let c = COLORS[k % DELTAS.len()];
-                    series.push(Series::data(
-                        format!("δ = {delta}"),
-                        pts.iter().map(|p| (p.0, p.1)).collect(),
-                        pts.iter()
-                            .map(|p| if p.2.is_finite() { p.2 } else { 0.0 })
-                            .collect(),
-                        c,
-                    ));
+                    series.push(Series::triples(format!("δ = {delta}"), pts, c));
                     let closure = maxwellian_closure(delta);
                     if (closure - 1.0).abs() > 1e-9 {
                         // one legend entry below for all the closure lines

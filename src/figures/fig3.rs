@@ -46,10 +46,9 @@ impl Figure for Fig3 {
 
     fn reduce(&self, runs: &[(&Point, Vec<&RunRecord>)]) -> Result<Reduced, String> {
         let (csv, json, mut series) = alpha_curves(self.name(), runs, |p| p.r);
-        series.push(Series::data(
+        series.push(Series::triples(
             "paper (N = 1089 at 0.9, 11025 at 0.95)",
-            PAPER_ALPHA.iter().map(|p| (p.0, p.1)).collect(),
-            PAPER_ALPHA.iter().map(|p| p.2).collect(),
+            &PAPER_ALPHA,
             COLORS[6],
         ));
         series.push(Series::dashed(
@@ -131,12 +130,9 @@ pub(super) fn alpha_curves(
             weighted.clone(),
             COLORS[k + 3],
         ));
-        series.push(Series::data(
+        series.push(Series::triples(
             format!("N = {n} (unweighted fit)"),
-            pts.iter().map(|p| (p.0, p.1)).collect(),
-            pts.iter()
-                .map(|p| if p.2.is_finite() { p.2 } else { 0.0 })
-                .collect(),
+            pts,
             COLORS[k],
         ));
     }

@@ -56,6 +56,20 @@ impl Series {
         }
     }
 
+    /// [`Series::data`] from `(x, y, error)` triples; an error that is not
+    /// finite draws no bar.
+    pub fn triples(name: impl Into<String>, triples: &[(f64, f64, f64)], color: RGBColor) -> Self {
+        Series::data(
+            name,
+            triples.iter().map(|p| (p.0, p.1)).collect(),
+            triples
+                .iter()
+                .map(|p| if p.2.is_finite() { p.2 } else { 0.0 })
+                .collect(),
+            color,
+        )
+    }
+
     /// Markers without error bars.
     pub fn markers(name: impl Into<String>, points: Vec<(f64, f64)>, color: RGBColor) -> Self {
         Series {
