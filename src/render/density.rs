@@ -26,8 +26,6 @@ pub fn draws_as_image(scene: &Scene, pixels_per_unit: f64) -> bool {
 /// top (y = 1), each channel sRGB-encoded like the scene's colours.
 #[derive(Clone, Debug, Default)]
 pub struct DensityImage {
-    /// Pixels per side.
-    pub side: u32,
     /// `side² × 4` bytes.
     pub rgba: Vec<u8>,
     /// Σ coverage × colour and Σ coverage per pixel (kept between frames).
@@ -42,7 +40,6 @@ impl DensityImage {
     /// (`r` in pixels), at most 1.
     pub fn paint(&mut self, scene: &Scene, side: u32) {
         let n = side as usize;
-        self.side = side;
         self.sums.clear();
         self.sums.resize(n * n, [0.0; 4]);
         let s = side as f32;

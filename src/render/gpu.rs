@@ -20,7 +20,7 @@ const DENSITY_SHADER: &str = concat!(
 );
 
 /// The density image's GPU side: its texture and the bind group that
-/// samples it.
+/// binds it.
 struct ImageTexture {
     texture: wgpu::Texture,
     bind_group: wgpu::BindGroup,
