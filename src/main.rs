@@ -8,10 +8,10 @@ fn main() -> std::process::ExitCode {
 /// Allocations of 1 MiB and more get their own pages, always. glibc raises
 /// its threshold for that after large blocks are freed (up to 32 MiB), and
 /// the arrays of a large gas built after the lattice and the Monte Carlo
-/// sweeps then went into its heap, whose freed pages it keeps: 16 bytes a
-/// disk on the peak at 10⁶ disks (204 instead of 188, `bench --scene
+/// sweeps would go into its heap, whose freed pages it keeps: 16 bytes a
+/// disk more at the peak at 10⁶ disks (204 instead of 188, `bench --scene
 /// elastic-1048576`). Smaller blocks, as in every gas of up to about 10⁴
-/// disks, stay in the heap as before.
+/// disks, stay in the heap.
 fn fixed_mmap_threshold() {
     #[cfg(all(target_os = "linux", target_env = "gnu"))]
     // SAFETY: `mallopt` sets a tuning parameter of the allocator before any

@@ -11,6 +11,10 @@
 //! cell's disks in a random order, and refuses moves out of a disk's cell,
 //! so that the order of the moves never depends on the positions and the
 //! sweep as a whole keeps the distribution exactly ([`Sweeper::sweep`]).
+//! Between sweeps the step adapts to the acceptance, which does depend on
+//! the state; at ν = 0.34 it reaches its cap of half a diameter at the fifth
+//! sweep and stays there, so from then on the sweeps are one fixed, exactly
+//! invariant kernel.
 //! The disks are stored in cell order, so a sweep reads memory almost in
 //! sequence: about 70 ns a disk
 //! at 10⁶ disks, where an event-driven collision costs 2.5-3 µs
