@@ -330,3 +330,62 @@ print(json.dumps({
     }
     assert!(v["temperature"].as_f64().unwrap() > 0.0);
 }
+
+#[test]
+fn a_run_that_extends_itself_is_the_fixed_run_of_its_final_length() {
+    // The fig3 gas (δ = 1) asked for 10 s fails its test at 10 s (its
+    // correlation time is seconds) and extends itself in chunks; the gas
+    // it ends with is the one a run planned at that length from the start
+    // ends with, sample for sample, and so are its averages.
+    let asked = Params {
+        t_end: 10.0,
+        t_max: Some(400.0),
+        ..preset("fig3")
+    };
+    let mut extended = RunState::start(&asked, &mut |_| {}).unwrap();
+    extended.drive(&mut [], &mut |_| {}).unwrap();
+    let a = finish_without_clock(extended);
+    let e = a.report.steady_state.expect("a steady-state run");
+    let to = e
+        .extended_to_s
+        .expect("an extending run says where it ended");
+    assert_eq!(e.requested_t_end_s, Some(10.0));
+    assert!(
+        to > 10.0,
+        "the 10 s window of the δ = 1 gas is too short: {e:?}"
+    );
+    assert!(e.stationary || e.capped, "{e:?}");
+    assert!(!(e.stationary && e.capped), "{e:?}");
+    if e.stationary {
+        assert!(e.window_taus >= 50.0, "{e:?}");
+    }
+    let fixed = Params {
+        t_end: to,
+        sample: Some(asked.t_end / 1000.0),
+        transient: Some(a.report.params.transient.unwrap()),
+        ..preset("fig3")
+    };
+    let mut whole = RunState::start(&fixed, &mut |_| {}).unwrap();
+    whole.drive(&mut [], &mut |_| {}).unwrap();
+    let b = finish_without_clock(whole);
+    assert!(a.final_state == b.final_state, "the final states differ");
+    // the same rows, but for the crystalline fraction, which the extending
+    // run also measured at the end it was first planned for
+    let without_structure = |o: &RunOutput| {
+        o.trace
+            .iter()
+            .map(|r| (r.t, r.temperature, r.collisions, r.t_mf_ode, r.t_interval))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(a.trace.len(), b.trace.len());
+    assert!(
+        without_structure(&a) == without_structure(&b),
+        "the traces differ"
+    );
+    assert!(a.histogram == b.histogram, "the histograms differ");
+    assert_eq!(a.report.t_eq, b.report.t_eq);
+    assert_eq!(
+        a.report.steady_state.map(|e| e.stationary),
+        Some(e.stationary)
+    );
+}

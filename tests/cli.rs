@@ -45,6 +45,9 @@ fn every_bad_parameter_is_rejected_with_its_name_and_range() {
         (&["--v-r", "0"], "--v-r", "(0, ∞)"),
         (&["--delta", "nan"], "--delta", "finite"),
         (&["--sample", "100"], "--sample", "(0, t_end"),
+        (&["--t-max", "0.05"], "--t-max", "[t_end = 0.1"),
+        (&["--t-max", "nan"], "--t-max", "[t_end = 0.1"),
+        (&["--t-max", "1e9"], "--t-max", "trace samples"),
         (
             &["--equilibration", "melt"],
             "--equilibration",
@@ -303,4 +306,37 @@ fn without_a_display_what_only_the_window_makes_is_refused_not_dropped() {
     let bad = granular_gas(&["--compare", "fig9", "--frames", "1"]);
     assert_eq!(bad.status.code(), Some(2));
     assert!(stderr(&bad).contains("the presets are"), "{}", stderr(&bad));
+}
+
+#[test]
+fn a_run_with_a_cap_reports_how_it_extended_itself() {
+    // The δ = 1 gas of fig3 has a correlation time of seconds: 10 s asked
+    // for, a cap of 15 s leaves a window of a few correlation times, short
+    // of a verdict. The homogeneous gas (a correlation time of tens of ms)
+    // asked for 0.4 s passes within a cap of 20 s.
+    for (preset, t_end, cap, capped) in [
+        ("fig3", 10.0, "15", true),
+        ("homogeneous", 0.4, "20", false),
+    ] {
+        let t = t_end.to_string();
+        let o = granular_gas(&[
+            "run", "--preset", preset, "--t-end", &t, "--t-max", cap, "--json",
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let e = &v["steady_state"];
+        assert_eq!(e["requested_t_end_s"], t_end, "{e}");
+        assert_eq!(e["capped"], capped, "{e}");
+        assert_eq!(e["stationary"], !capped, "{e}");
+        let to = e["extended_to_s"].as_f64().unwrap();
+        assert_eq!(to, v["t_end"].as_f64().unwrap());
+        if capped {
+            assert_eq!(to, 15.0);
+            assert_eq!(e["long_enough"], false, "{e}");
+            assert!(stderr(&o).contains("--t-max"), "{}", stderr(&o));
+        } else {
+            assert!(to > t_end && to <= 20.0, "{e}");
+            assert!(e["window_taus"].as_f64().unwrap() >= 50.0, "{e}");
+        }
+    }
 }

@@ -1,4 +1,7 @@
-//! Fixed-bin histogram and exact sample moments of one velocity component.
+//! Fixed-bin histogram and exact sample moments of one velocity component,
+//! and both kept in segments of consecutive sample groups
+//! ([`SegmentedHistogram`]) so that a leading part found later to be
+//! transient can be left out.
 
 use serde::Serialize;
 
@@ -70,6 +73,19 @@ impl Histogram {
         }
     }
 
+    /// Adds the counts of `other`, a histogram of the same bins.
+    pub fn merge(&mut self, other: &Histogram) {
+        assert!(
+            (self.lo, self.hi, self.counts.len()) == (other.lo, other.hi, other.counts.len()),
+            "histograms of different bins"
+        );
+        for (a, b) in self.counts.iter_mut().zip(&other.counts) {
+            *a += b;
+        }
+        self.below += other.below;
+        self.above += other.above;
+    }
+
     /// Bin width.
     pub fn width(&self) -> f64 {
         self.width
@@ -139,6 +155,15 @@ impl Moments {
         self.s4 += x2 * x2;
     }
 
+    /// Adds the samples of `other`.
+    pub fn merge(&mut self, other: &Moments) {
+        self.n += other.n;
+        self.s1 += other.s1;
+        self.s2 += other.s2;
+        self.s3 += other.s3;
+        self.s4 += other.s4;
+    }
+
     /// Mean, variance and kurtosis, or `None` without samples.
     pub fn summary(&self) -> Option<MomentSummary> {
         if self.n == 0 {
@@ -162,6 +187,84 @@ impl Moments {
     }
 }
 
+/// Segments a [`SegmentedHistogram`] keeps at most (even).
+pub const SEGMENTS: usize = 32;
+
+/// A histogram and the moments of a sequence of sample groups (a group:
+/// the values of one instant), kept in at most [`SEGMENTS`] segments of
+/// consecutive groups. When the segments are all full, neighbours merge
+/// pairwise and each holds twice as many groups, so the memory stays fixed
+/// however long the sequence. [`SegmentedHistogram::since`] sums the
+/// segments from a group on: a transient found at the end is left out to
+/// within one segment (at most `2 / SEGMENTS` of the groups).
+#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
+pub struct SegmentedHistogram {
+    lo: f64,
+    hi: f64,
+    bins: usize,
+    groups_per_segment: usize,
+    groups: usize,
+    segments: Vec<(Histogram, Moments)>,
+}
+
+impl SegmentedHistogram {
+    /// No groups yet; `bins` equal bins over `[lo, hi)`.
+    pub fn new(lo: f64, hi: f64, bins: usize) -> Self {
+        SegmentedHistogram {
+            lo,
+            hi,
+            bins,
+            groups_per_segment: 1,
+            groups: 0,
+            segments: Vec::new(),
+        }
+    }
+
+    /// Begins the next group: the histogram and moments its samples go to.
+    pub fn start_group(&mut self) -> (&mut Histogram, &mut Moments) {
+        if self.groups.is_multiple_of(self.groups_per_segment) {
+            if self.segments.len() == SEGMENTS {
+                let old = std::mem::take(&mut self.segments);
+                for pair in old.chunks(2) {
+                    let (mut h, mut m) = pair[0].clone();
+                    if let Some((h2, m2)) = pair.get(1) {
+                        h.merge(h2);
+                        m.merge(m2);
+                    }
+                    self.segments.push((h, m));
+                }
+                self.groups_per_segment *= 2;
+            }
+            self.segments.push((
+                Histogram::new(self.lo, self.hi, self.bins),
+                Moments::default(),
+            ));
+        }
+        self.groups += 1;
+        let (h, m) = self.segments.last_mut().expect("a segment");
+        (h, m)
+    }
+
+    /// Groups added so far.
+    pub fn groups(&self) -> usize {
+        self.groups
+    }
+
+    /// The histogram and moments of the groups from the first segment
+    /// boundary at or after group `first` on, and that boundary; `None`
+    /// when no segment starts there.
+    pub fn since(&self, first: usize) -> Option<(Histogram, Moments, usize)> {
+        let j0 = first.div_ceil(self.groups_per_segment);
+        let mut rest = self.segments.iter().skip(j0);
+        let (mut h, mut m) = rest.next()?.clone();
+        for (h2, m2) in rest {
+            h.merge(h2);
+            m.merge(m2);
+        }
+        Some((h, m, j0 * self.groups_per_segment))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -176,6 +279,34 @@ mod tests {
         assert_eq!(h.outside(), (1, 1));
         let inside: f64 = h.density().iter().sum::<f64>() * h.width();
         assert!((inside - 5.0 / 7.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn segments_leave_out_a_leading_part_and_keep_the_rest_whole() {
+        // 1000 groups of 3 samples: group g holds g, g + 0.25, g + 0.5
+        let mut s = SegmentedHistogram::new(0.0, 1000.0, 1000);
+        for g in 0..1000 {
+            let (h, m) = s.start_group();
+            for d in [0.0, 0.25, 0.5] {
+                h.add(g as f64 + d);
+                m.add(g as f64 + d);
+            }
+        }
+        assert_eq!(s.groups(), 1000);
+        assert!(s.segments.len() <= SEGMENTS);
+        let (all, moments, from) = s.since(0).unwrap();
+        assert_eq!((all.total(), from), (3000, 0));
+        assert_eq!(moments.summary().unwrap().count, 3000);
+        // from group 300: the first boundary at or after it, every group
+        // from there on counted, none before
+        let (h, m, from) = s.since(300).unwrap();
+        assert!((300..300 + 2 * 1000 / SEGMENTS).contains(&from), "{from}");
+        assert_eq!(h.total(), 3 * (1000 - from) as u64);
+        assert_eq!(h.counts()[from - 1], 0);
+        assert_eq!(h.counts()[from], 3);
+        let mean = (from as f64 + 999.0) / 2.0 + 0.25;
+        assert!((m.summary().unwrap().mean - mean).abs() < 1e-9);
+        assert!(s.since(1000).is_none());
     }
 
     #[test]

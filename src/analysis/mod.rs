@@ -1,8 +1,9 @@
 //! Statistics on plain numbers, with no knowledge of the simulation:
 //! block-averaged errors, histograms and moments, goodness-of-fit tests,
-//! the local structure of point configurations, their clusters, and time
-//! autocorrelations.
+//! the local structure of point configurations, their clusters, time
+//! autocorrelations and the integrated autocorrelation time of a series.
 
+pub mod autocorrelation_time;
 pub mod blocking;
 pub mod clusters;
 pub mod correlation;

@@ -70,6 +70,9 @@ pub struct SimArgs {
     /// Start of the steady-state averages, s after switch-on [default: 5 mean-field relaxation times, at most t_end/2]
     #[arg(long, value_name = "SECONDS")]
     pub transient: Option<f64>,
+    /// Extend the run until steady, at most to this time, s after switch-on: where the window at --t-end fails its stationarity test (transient not settled, a drift, or under 50 integrated autocorrelation times), the run goes on in chunks (each 1.5 times as long, or what the correlation time asks) until it passes or reaches this cap [default: the run ends at --t-end]
+    #[arg(long = "t-max", value_name = "SECONDS")]
+    pub t_max: Option<f64>,
 }
 
 /// An unknown preset name.
@@ -98,7 +101,7 @@ impl SimArgs {
         macro_rules! set_optional {
             ($($field:ident),*) => { $( if self.$field.is_some() { p.$field = self.$field; } )* };
         }
-        set_optional!(t0, equilibration, t_equil, sample, transient);
+        set_optional!(t0, equilibration, t_equil, sample, transient, t_max);
         Ok(p)
     }
 }
@@ -147,7 +150,7 @@ impl SimArgs {
             out.push(format!("--equilibration {e} (the checkpoint has {theirs})"));
         }
         check_optional!(t0 => "--t0", t_equil => "--t-equil", sample => "--sample",
-            transient => "--transient");
+            transient => "--transient", t_max => "--t-max");
         out
     }
 }

@@ -7,6 +7,7 @@
 
 pub mod args;
 mod bench;
+mod calibrate;
 mod figures;
 #[cfg(feature = "gui")]
 mod gui;
@@ -70,6 +71,9 @@ enum Command {
     /// Chart speed against accuracy: mean-field theory, the event-driven engine over its
     /// settings and a soft-disk integrator, against a converged reference
     Tradeoff(tradeoff::TradeoffArgs),
+    /// Calibrate the stationarity test: its false alarms and detections on synthetic
+    /// series with a known answer and on an elastic gas, stationary by construction
+    Calibrate(calibrate::CalibrateArgs),
     /// List the presets named after the paper's figures
     Presets,
 }
@@ -125,6 +129,7 @@ pub fn main() -> ExitCode {
             ))),
             Command::Figures(a) => figures::figures(&a),
             Command::Tradeoff(a) => tradeoff::tradeoff(&a),
+            Command::Calibrate(a) => calibrate::calibrate(&a),
             Command::Presets => {
                 print!("{}", args::preset_table());
                 Ok(())

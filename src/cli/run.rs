@@ -177,12 +177,29 @@ fn not_steady(e: &SteadyStateEvidence, r: &Report) -> String {
             "T drifts by {:+.3e} ± {:.1e} across it (z = {:.1})",
             e.drift, e.drift_err, e.drift_z
         )
+    } else if !e.long_enough {
+        format!(
+            "the {} samples left after the transient are {:.1} integrated autocorrelation times \
+             (tau_int = {:.3e} s), under the 50 a verdict needs",
+            e.samples, e.window_taus, e.tau_int_s
+        )
     } else {
         format!("only {} samples are left after the transient", e.samples)
     };
+    let what_to_do = if e.capped {
+        format!(
+            "the run extended itself to its cap, --t-max {} s, without passing: \
+             raise the cap, or report this window as not steady",
+            r.window.end
+        )
+    } else {
+        "run longer (--t-end), let it extend itself until steady (--t-max), \
+         or discard more (--transient)"
+            .to_string()
+    };
     format!(
         "the steady-state window t = {:.4} .. {} s is not stationary by its own test: {why}; \
-         T_eq is not a steady-state value: run longer (--t-end) or discard more (--transient)",
+         T_eq is not a steady-state value: {what_to_do}",
         e.transient_s, r.window.end
     )
 }
@@ -250,10 +267,12 @@ fn summary(r: &Report, preset: Option<&str>) -> String {
             s += "\n";
             if let Some(e) = &r.steady_state {
                 s += &format!(
-                    "  steady state: {:.4} s of transient discarded (floor {:.4} s; MSER-5), {} samples, drift {:+.2e} ± {:.1e} across them (z = {:.1}): {}\n",
+                    "  steady state: {:.4} s of transient discarded (floor {:.4} s; MSER-5), {} samples = {:.0} tau_int (tau_int = {:.3e} s), drift {:+.2e} ± {:.1e} across them (z = {:.1}): {}\n",
                     e.transient_s,
                     e.transient_floor_s,
                     e.samples,
+                    e.window_taus,
+                    e.tau_int_s,
                     e.drift,
                     e.drift_err,
                     e.drift_z,
@@ -263,6 +282,16 @@ fn summary(r: &Report, preset: Option<&str>) -> String {
                         "NOT stationary"
                     }
                 );
+                if let (Some(to), Some(asked)) = (e.extended_to_s, e.requested_t_end_s) {
+                    s += &format!(
+                        "  extended until steady: {asked} s asked for, ran to {to} s{}\n",
+                        if e.capped {
+                            " (the cap, --t-max: still not steady)"
+                        } else {
+                            ""
+                        }
+                    );
+                }
             }
             if r.window.blocking.is_some_and(|b| !b.converged) {
                 s += "  (the window is short against the correlation time: the error is a lower bound)\n";

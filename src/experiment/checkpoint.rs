@@ -28,7 +28,7 @@ use crate::physics::Simulation;
 /// Magic bytes at the start of every checkpoint.
 pub const MAGIC: &[u8; 8] = b"GGCHKPT\n";
 /// Version of the layout and payload; files of other versions are refused.
-pub const FORMAT_VERSION: u32 = 5;
+pub const FORMAT_VERSION: u32 = 6;
 const HEADER: usize = 8 + 4 + 8 + 4;
 
 /// What is wrong with a checkpoint file.

@@ -2,6 +2,7 @@
 //! paper's run protocol and its driver, the measurements of a finished run,
 //! and the files they write.
 
+pub mod calibration;
 pub mod checkpoint;
 pub mod dynamics;
 pub mod files;

@@ -5,9 +5,9 @@
 use serde::Serialize;
 
 use super::dynamics::{Dynamics, EnergySums};
-use super::run::{RunState, TraceRow};
+use super::run::{Extension, RunState, TraceRow};
 use crate::analysis::blocking::{BlockEstimate, block_average};
-use crate::analysis::histogram::{Histogram, MomentSummary};
+use crate::analysis::histogram::{Histogram, MomentSummary, Moments};
 use crate::analysis::stationarity::{Stationarity, stationarity};
 use crate::physics::initial::Lattice;
 use crate::physics::monte_carlo::MonteCarloSummary;
@@ -82,8 +82,25 @@ pub struct SteadyStateEvidence {
     /// Whether MSER's transient ran to the end of its search (the first
     /// half of the window): T had not settled within it.
     pub transient_unsettled: bool,
-    /// The verdict: settled, no drift, enough samples.
+    /// Integrated autocorrelation time of the kept samples, s (Sokal's
+    /// window; a lower bound where `long_enough` is false for it).
+    pub tau_int_s: f64,
+    /// The kept window in integrated autocorrelation times.
+    pub window_taus: f64,
+    /// Whether it is at least `WINDOW_TAUS` (50) of them long.
+    pub long_enough: bool,
+    /// The verdict: settled, long enough, no drift.
     pub stationary: bool,
+    /// Where the run extends until steady (`--t-max`): the time it ran to,
+    /// s (none for a run of fixed length).
+    pub extended_to_s: Option<f64>,
+    /// Its length as asked for (`--t-end`), s.
+    pub requested_t_end_s: Option<f64>,
+    /// Whether it stopped at its cap `t_max` still failing the test.
+    pub capped: bool,
+    /// Start of the velocity histogram and moments, s: the first segment
+    /// boundary at or after the transient.
+    pub histogram_from_s: Option<f64>,
 }
 
 /// Energy bookkeeping over the run after switch-on, J.
@@ -232,6 +249,11 @@ pub struct WindowAverages<T> {
     /// The series' own test of its stationarity (`t_eq` averages what it
     /// kept), for stationary runs.
     pub evidence: Option<Stationarity>,
+    /// How the run was extended until steady, where it was asked to be.
+    pub extension: Option<Extension>,
+    /// The histogram and moments of `v_x` after the transient (all of the
+    /// window without a steady state), and the sample they start at.
+    pub velocities: Option<(Histogram, Moments, usize)>,
 }
 
 impl<T> WindowAverages<T> {
@@ -240,6 +262,12 @@ impl<T> WindowAverages<T> {
     pub fn steady_state(&self, sample_interval: f64) -> Option<SteadyStateEvidence> {
         self.evidence.map(|e| {
             let floor = self.window.start;
+            // sample k of the window ends at floor + (k + 1) dt; the
+            // histogram's first group is the instant that ends it
+            let histogram_from_s = self
+                .velocities
+                .as_ref()
+                .map(|v| floor + (v.2 + 1) as f64 * sample_interval);
             SteadyStateEvidence {
                 transient_s: floor + e.transient_samples as f64 * sample_interval,
                 transient_floor_s: floor,
@@ -249,7 +277,14 @@ impl<T> WindowAverages<T> {
                 drift_z: e.drift_z,
                 t_eq_err_statistical: e.blocking.std_error,
                 transient_unsettled: e.transient_unsettled,
+                tau_int_s: e.tau_int * sample_interval,
+                window_taus: e.window_taus,
+                long_enough: e.long_enough,
                 stationary: e.stationary,
+                extended_to_s: self.extension.map(|_| self.window.end),
+                requested_t_end_s: self.extension.map(|x| x.requested_t_end),
+                capped: self.extension.is_some_and(|x| x.capped),
+                histogram_from_s,
             }
         })
     }
@@ -282,6 +317,11 @@ impl<D: Dynamics> RunState<D> {
             tallies,
             t_mean: has_window.then(|| energy_time / (seconds * unit)),
             t_eq: evidence.map(|e| e.blocking),
+            extension: self.params.t_max.map(|_| self.extension),
+            velocities: self.velocities.as_ref().and_then(|v| {
+                v.since(evidence.map_or(0, |e| e.transient_samples))
+                    .or_else(|| v.since(0))
+            }),
             evidence,
         }
     }
@@ -306,8 +346,6 @@ impl RunState<Simulation> {
             sim,
             on,
             trace,
-            histogram,
-            moments,
             wall_s,
             engine_wall_s,
             ..
@@ -318,6 +356,10 @@ impl RunState<Simulation> {
         let after_on = end - on;
         let t_eq = avg.t_eq.map(|b| b.mean);
         let t_mf = mf.steady_temperature();
+        let (histogram, moments) = match &avg.velocities {
+            Some((h, m, _)) => (Some(h.clone()), *m),
+            None => (None, Moments::default()),
+        };
         let p = sim.momentum();
         let thermal = n * params.m * (2.0 * sim.temperature()).sqrt() * params.v_r;
         let window_energy_time = avg.tallies.energy_time;

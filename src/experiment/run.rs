@@ -25,7 +25,8 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use super::dynamics::Dynamics;
-use crate::analysis::histogram::{Histogram, Moments};
+use crate::analysis::histogram::SegmentedHistogram;
+use crate::analysis::stationarity::{WINDOW_TAUS, stationarity};
 use crate::analysis::structure::{HexaticOrder, crystalline_fraction};
 use crate::physics::initial::{InitError, Lattice, lattice_positions, maxwellian_velocities};
 use crate::physics::monte_carlo::{self, MonteCarloSummary};
@@ -52,6 +53,14 @@ pub const HISTOGRAM_HALF_WIDTH: f64 = 16.0;
 pub const STRUCTURE_COLLISIONS_PER_DISK: u64 = 10;
 /// Slices of the equilibration (each reports progress).
 const EQUILIBRATION_STEPS: u32 = 20;
+/// Each extension of a run that is not yet steady (`t_max`) makes it at
+/// least this many times as long: the total is within this factor of the
+/// length the test first accepts, and the checks number a few.
+pub const EXTENSION_FACTOR: f64 = 1.5;
+/// An extension asks for this margin over the length the correlation time
+/// requires ([`WINDOW_TAUS`] `τ_int` after the transient), against the
+/// noise of `τ_int`'s estimate.
+const EXTENSION_MARGIN: f64 = 1.2;
 /// Relative tolerance on times that should coincide (a sample and the end
 /// of the transient, a frame and a sample).
 const TIME_TOLERANCE: f64 = 1e-9;
@@ -110,6 +119,20 @@ pub struct TraceRow {
     pub dissipated: f64,
     /// Energy put in by kicks since switch-on, J.
     pub injected: f64,
+}
+
+/// How a run that extends until steady (`Params::t_max`) went: the
+/// length asked for, how often its window was tested at an end, and
+/// whether it stopped at its cap unsteady.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Extension {
+    /// `t_end` as asked for, s (the run's `params.t_end` is where it ended).
+    pub requested_t_end: f64,
+    /// Tests at an end (each either accepted the window or extended it).
+    pub checks: u32,
+    /// Whether the run reached `t_max` with its window still failing the
+    /// test.
+    pub capped: bool,
 }
 
 /// How a gas started: the lattice its disks were put on and, where Monte
@@ -292,8 +315,13 @@ pub struct RunState<D: Dynamics = Simulation> {
     pub(super) window: Option<(f64, D::Tallies)>,
     /// Interval-averaged temperatures of the window.
     pub(super) steady: Vec<f64>,
-    pub(super) histogram: Option<Histogram>,
-    pub(super) moments: Moments,
+    /// The window's `v_x`, a group per sample (aligned with `steady`), in
+    /// segments so that the transient the stationarity test finds at the
+    /// end is left out.
+    pub(super) velocities: Option<SegmentedHistogram>,
+    /// How the run was extended until steady (`params.t_max`).
+    #[serde(default)]
+    pub(super) extension: Extension,
     last: D::Tallies,
     last_t: f64,
     /// Wall-clock seconds spent on the run so far (all segments before a
@@ -381,8 +409,12 @@ impl<D: Dynamics> RunState<D> {
             trace,
             window,
             steady: Vec::new(),
-            histogram: None,
-            moments: Moments::default(),
+            velocities: None,
+            extension: Extension {
+                requested_t_end: t_end,
+                checks: 0,
+                capped: false,
+            },
             last: on,
             last_t: 0.0,
             wall_s: started.elapsed().as_secs_f64(),
@@ -459,18 +491,19 @@ impl<D: Dynamics> RunState<D> {
         // engine's running sum differs by round-off), and inside the window
         // the histogram and moments of v_x.
         let in_window = self.window.is_some();
-        if in_window && self.histogram.is_none() {
+        if in_window && self.velocities.is_none() {
             // Its range from the temperature at the window's first sample.
             let w = HISTOGRAM_HALF_WIDTH * sim.temperature().sqrt() * self.params.v_r;
-            self.histogram = Some(Histogram::new(-w, w, HISTOGRAM_BINS));
+            self.velocities = Some(SegmentedHistogram::new(-w, w, HISTOGRAM_BINS));
         }
         let mut v2 = 0.0;
-        match (&mut self.histogram, in_window) {
-            (Some(h), true) => {
+        match (&mut self.velocities, in_window) {
+            (Some(segments), true) => {
+                let (h, moments) = segments.start_group();
                 for v in sim.velocities() {
                     v2 += v[0] * v[0] + v[1] * v[1];
                     h.add(v[0]);
-                    self.moments.add(v[0]);
+                    moments.add(v[0]);
                 }
             }
             _ => {
@@ -504,6 +537,54 @@ impl<D: Dynamics> RunState<D> {
         Ok(())
     }
 
+    /// Where the run extends until steady (`params.t_max`) and its window
+    /// fails its stationarity test at the end, lengthens the run by a
+    /// chunk: to [`EXTENSION_FACTOR`] times its length, or to the transient
+    /// plus [`WINDOW_TAUS`] integrated autocorrelation times (with a
+    /// margin) where that is longer, within `t_max`; the new samples
+    /// continue at `k·dt`. Returns whether it did; a run already at its
+    /// cap is marked capped.
+    fn extend_if_unsteady(&mut self) -> bool {
+        let Some(t_max) = self.params.t_max else {
+            return false;
+        };
+        if !self.params.is_stationary() {
+            return false;
+        }
+        self.extension.checks += 1;
+        let verdict = stationarity(&self.steady);
+        if verdict.is_some_and(|v| v.stationary) {
+            self.extension.capped = false;
+            return false;
+        }
+        let t_end = self.params.t_end;
+        if t_end >= t_max * (1.0 - 1e-12) {
+            self.extension.capped = true;
+            return false;
+        }
+        let dt = self.params.sample_interval();
+        let start = self.window.map_or(self.params.transient_time(), |w| w.0);
+        let by_tau = verdict.map_or(0.0, |v| {
+            let needed = v.transient_samples as f64 + EXTENSION_MARGIN * WINDOW_TAUS * v.tau_int;
+            start + needed * dt
+        });
+        let wanted = (EXTENSION_FACTOR * t_end).max(by_tau);
+        // on the grid of samples, within the cap
+        let new_end = ((wanted / dt - TIME_TOLERANCE).ceil() * dt).min(t_max);
+        let first = self.times.len() + 1;
+        let last = ((new_end / dt) - TIME_TOLERANCE).ceil().max(first as f64) as usize;
+        self.times
+            .extend((first..=last).map(|k| (k as f64 * dt).min(new_end)));
+        self.params.t_end = new_end;
+        let mut ode_times = vec![0.0];
+        ode_times.extend_from_slice(&self.times);
+        self.ode = self
+            .params
+            .mean_field()
+            .solve(self.trace[0].temperature, &ode_times);
+        true
+    }
+
     /// Runs to the end: every sample, and each observer at the times of
     /// its [`Schedule`] (frames that fall between samples at their own
     /// times; checkpoints after the sample that reaches theirs). Instants
@@ -516,7 +597,6 @@ impl<D: Dynamics> RunState<D> {
     ) -> Result<(), RunError> {
         let started = Instant::now();
         let tol = TIME_TOLERANCE;
-        let t_end = self.params.t_end;
         let index_after = |dt: f64, t: f64| (t / dt + tol).floor() as u64 + 1;
         // A fresh run (no sample yet) also sees the instant t = 0.
         let fresh = self.next == 0;
@@ -531,6 +611,8 @@ impl<D: Dynamics> RunState<D> {
             loop {
                 // Instants before the next sample (or the end), in order.
                 loop {
+                    // the end moves when the run extends itself
+                    let t_end = self.params.t_end;
                     let next_sample = self.next_sample_time().unwrap_or(t_end);
                     let earliest = observers
                         .iter()
@@ -552,6 +634,9 @@ impl<D: Dynamics> RunState<D> {
                     due[k] += 1;
                 }
                 if self.is_done() {
+                    if self.extend_if_unsteady() {
+                        continue;
+                    }
                     return Ok(());
                 }
                 self.step()?;

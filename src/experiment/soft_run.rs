@@ -130,7 +130,7 @@ pub fn run_soft(params: &Params, settings: SoftSettings) -> Result<SoftReport, S
         steady_state: avg.steady_state(sample_interval),
         samples: avg.window.samples,
         window_start: avg.window.start,
-        vx: run.moments.summary(),
+        vx: avg.velocities.as_ref().and_then(|v| v.1.summary()),
         contacts: after_on.contacts,
         max_overlap: after_on.max_overlap / (2.0 * params.a),
         energy_residual: energy.relative_residual,

@@ -206,6 +206,12 @@ impl<D: Dynamics> Observer<D> for Timeline {
     }
 
     fn observe(&mut self, run: &mut RunState<D>, _wall_s: f64) -> Result<(), RunError> {
+        // A run that extends itself past the t_end it was planned for
+        // (`Params::t_max`) goes on without its timeline: the record
+        // covers the planned course.
+        if self.instant > INSTANTS {
+            return Ok(());
+        }
         let k = self.instant;
         self.instant += 1;
         let t = run.time();

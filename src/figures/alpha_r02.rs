@@ -25,11 +25,14 @@ impl Figure for AlphaR02 {
         PAPER_ALPHA
             .iter()
             .map(|&(delta, _, _)| {
-                let p = steady_run(Params {
-                    r: 0.2,
-                    delta,
-                    ..base(1089)
-                });
+                let p = steady_run(
+                    Params {
+                        r: 0.2,
+                        delta,
+                        ..base(1089)
+                    },
+                    b,
+                );
                 point(format!("delta={delta}"), p, b)
             })
             .collect()

@@ -36,11 +36,16 @@ impl Figure for AlphaWindow {
     }
 
     fn points(&self, b: Budget) -> Vec<Point> {
-        let mut p = steady_run(Params {
-            r: R,
-            ..base(11025)
-        });
+        let mut p = steady_run(
+            Params {
+                r: R,
+                ..base(11025)
+            },
+            b,
+        );
+        // a fixed course, cut into windows: no extension
         p.t_end = T_END;
+        p.t_max = None;
         vec![point(format!("N=11025,r={R}"), p, b)]
     }
 

@@ -34,6 +34,19 @@ pub struct RunRecord {
     /// no steady state, or a record written before the test existed).
     #[serde(default)]
     pub stationary: Option<bool>,
+    /// Simulated time the run ended at, s: its `t_end`, or where it
+    /// extended itself to until steady (`Params::t_max`).
+    #[serde(default)]
+    pub t_end_s: Option<f64>,
+    /// The transient its steady-state average discarded, s.
+    #[serde(default)]
+    pub transient_s: Option<f64>,
+    /// Integrated autocorrelation time of its window's temperature, s.
+    #[serde(default)]
+    pub tau_int_s: Option<f64>,
+    /// Whether it reached its cap `t_max` still failing its test.
+    #[serde(default)]
+    pub capped: bool,
     /// Mean-field temperature, Eq. (4).
     pub t_mf: Option<f64>,
     /// Window mean of `v_x²` (m²/s²).
@@ -63,6 +76,62 @@ pub struct RunRecord {
     /// written before it existed).
     #[serde(default)]
     pub timeline: Option<TimelineRecord>,
+}
+
+/// How steady a point's runs were: how many passed their stationarity
+/// test (each extends itself until it does, within its cap) and how long
+/// they ran.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Steadiness {
+    /// Runs of the point.
+    pub runs: usize,
+    /// Runs whose window passed its test.
+    pub stationary_runs: usize,
+    /// Runs that reached their cap still failing it.
+    pub capped_runs: usize,
+    /// Mean simulated length of the runs, s.
+    pub t_end_s: f64,
+    /// The longest run, s.
+    pub t_end_max_s: f64,
+    /// Mean transient discarded, s.
+    pub transient_s: f64,
+    /// Mean integrated autocorrelation time of T in the windows, s.
+    pub tau_int_s: f64,
+}
+
+impl Steadiness {
+    /// The steadiness of `records`.
+    pub fn of(records: &[&RunRecord]) -> Self {
+        let mean = |f: &dyn Fn(&RunRecord) -> Option<f64>| {
+            let v: Vec<f64> = records.iter().filter_map(|r| f(r)).collect();
+            if v.is_empty() {
+                f64::NAN
+            } else {
+                v.iter().sum::<f64>() / v.len() as f64
+            }
+        };
+        Steadiness {
+            runs: records.len(),
+            stationary_runs: records
+                .iter()
+                .filter(|r| r.stationary == Some(true))
+                .count(),
+            capped_runs: records.iter().filter(|r| r.capped).count(),
+            t_end_s: mean(&|r| r.t_end_s),
+            t_end_max_s: records
+                .iter()
+                .filter_map(|r| r.t_end_s)
+                .fold(f64::NAN, f64::max),
+            transient_s: mean(&|r| r.transient_s),
+            tau_int_s: mean(&|r| r.tau_int_s),
+        }
+    }
+
+    /// Whether every run passed: only then is the point's average a
+    /// steady-state value.
+    pub fn all_steady(&self) -> bool {
+        self.runs > 0 && self.stationary_runs == self.runs
+    }
 }
 
 /// The timelines of `records`, or why they are missing.
@@ -114,6 +183,10 @@ pub fn run_unit(u: &Unit) -> Result<RunRecord, RunError> {
         t_eq: r.t_eq,
         t_eq_err: r.t_eq_err,
         stationary: r.steady_state.map(|e| e.stationary),
+        t_end_s: Some(r.t_end),
+        transient_s: r.steady_state.map(|e| e.transient_s),
+        tau_int_s: r.steady_state.map(|e| e.tau_int_s),
+        capped: r.steady_state.is_some_and(|e| e.capped),
         t_mf: r.t_mf,
         var_vx: r.vx.map(|m| m.variance + m.mean * m.mean),
         kurtosis: r.vx.map(|m| m.kurtosis),

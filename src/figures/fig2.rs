@@ -10,7 +10,7 @@ use std::fmt::Write as _;
 use serde_json::json;
 
 use super::distribution::mean_err;
-use super::ensemble::RunRecord;
+use super::ensemble::{RunRecord, Steadiness};
 use super::plan::{Budget, Point, base, point, steady_run};
 use super::plot::{COLORS, Chart, Legend, Panel, Series};
 use super::{Curves, Figure, Reduced};
@@ -60,11 +60,14 @@ impl Figure for Fig2 {
         for n in SIZES {
             for delta in DELTAS {
                 for r in RESTITUTIONS {
-                    let p = steady_run(Params {
-                        delta,
-                        r,
-                        ..base(n)
-                    });
+                    let p = steady_run(
+                        Params {
+                            delta,
+                            r,
+                            ..base(n)
+                        },
+                        b,
+                    );
                     v.push(point(format!("N={n},delta={delta},r={r}"), p, b));
                 }
             }
@@ -74,23 +77,41 @@ impl Figure for Fig2 {
 
     fn reduce(&self, runs: &[(&Point, Vec<&RunRecord>)]) -> Result<Reduced, String> {
         let mut csv = String::from(
-            "n,delta,r,runs,t_ratio,t_ratio_err,t_ratio_maxwellian_closure,not_stationary\n",
+            "n,delta,r,runs,stationary_runs,capped_runs,t_ratio,t_ratio_err,\
+             t_ratio_maxwellian_closure,t_end_s,t_end_max_s,transient_s,tau_int_s\n",
         );
         let mut by_delta = Curves::new();
         let mut points_json = Vec::new();
         let mut flagged = Vec::new();
         for (p, records) in runs {
             let (n, delta, r) = (p.params.n, p.params.delta, p.params.r);
-            let (ratios, m, e, drifting) = t_ratios(records);
+            let (_, m, e, _) = t_ratios(records);
+            let st = Steadiness::of(records);
             let closure = maxwellian_closure(delta);
+            // a value only where every run passed its test; else the point
+            // is tabulated and drawn as not steady
+            let (value, err) = if st.all_steady() {
+                (m.to_string(), e.to_string())
+            } else {
+                (String::new(), String::new())
+            };
             let _ = writeln!(
                 csv,
-                "{n},{delta},{r},{},{m},{e},{closure},{drifting}",
-                ratios.len()
+                "{n},{delta},{r},{},{},{},{value},{err},{closure},{},{},{},{}",
+                st.runs,
+                st.stationary_runs,
+                st.capped_runs,
+                st.t_end_s,
+                st.t_end_max_s,
+                st.transient_s,
+                st.tau_int_s
             );
-            points_json.push(json!({"n": n, "delta": delta, "r": r, "runs": ratios.len(), "t_ratio": m, "t_ratio_err": e, "not_stationary": drifting}));
-            by_delta.push((n, delta.to_bits()), (r, m, e));
-            if drifting > 0 {
+            points_json.push(json!({"n": n, "delta": delta, "r": r,
+                "t_ratio": st.all_steady().then_some(m), "t_ratio_err": st.all_steady().then_some(e),
+                "steadiness": st}));
+            if st.all_steady() {
+                by_delta.push((n, delta.to_bits()), (r, m, e));
+            } else {
                 flagged.push((n, delta < 0.0, (r, m)));
             }
         }
@@ -136,7 +157,7 @@ impl Figure for Fig2 {
                     .collect();
                 if !rings.is_empty() {
                     series.push(Series::rings(
-                        "a run failed its stationarity test",
+                        "not steady: a run capped unsteady (no value)",
                         rings,
                         COLORS[6],
                     ));

@@ -33,11 +33,11 @@ impl Figure for Fig3 {
     fn points(&self, b: Budget) -> Vec<Point> {
         let mut v = Vec::new();
         for r in RESTITUTIONS_SMALL {
-            let p = steady_run(Params { r, ..base(1089) });
+            let p = steady_run(Params { r, ..base(1089) }, b);
             v.push(point(format!("N=1089,r={r}"), p, b));
         }
         for r in RESTITUTIONS_LARGE {
-            let mut p = steady_run(Params { r, ..base(11025) });
+            let mut p = steady_run(Params { r, ..base(11025) }, b);
             p.t_end = p.t_end.min(60.0);
             v.push(point(format!("N=11025,r={r}"), p, b));
         }

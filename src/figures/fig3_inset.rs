@@ -27,10 +27,13 @@ impl Figure for Fig3Inset {
     }
 
     fn points(&self, b: Budget) -> Vec<Point> {
-        let p = steady_run(Params {
-            r: 0.9,
-            ..base(1089)
-        });
+        let p = steady_run(
+            Params {
+                r: 0.9,
+                ..base(1089)
+            },
+            b,
+        );
         vec![point("N=1089,r=0.9".into(), p, b)]
     }
 

@@ -4,6 +4,7 @@
 //! [`ensemble`] runs them in parallel and resumably, [`report`] writes each
 //! figure's CSV, JSON and PNG.
 
+pub mod alpha_method;
 pub mod alpha_r02;
 pub mod alpha_range;
 pub mod alpha_window;

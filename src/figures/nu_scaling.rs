@@ -28,12 +28,15 @@ impl Figure for NuScaling {
         let mut v = Vec::new();
         for delta in [0.0, 1.0] {
             for nu in AREA_FRACTIONS {
-                let p = steady_run(Params {
-                    delta,
-                    nu,
-                    r: 0.9,
-                    ..base(1089)
-                });
+                let p = steady_run(
+                    Params {
+                        delta,
+                        nu,
+                        r: 0.9,
+                        ..base(1089)
+                    },
+                    b,
+                );
                 v.push(point(format!("delta={delta},nu={nu}"), p, b));
             }
         }

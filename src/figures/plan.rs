@@ -6,8 +6,8 @@
 
 use crate::physics::{Params, Preset};
 
-/// Ensemble sizes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// Ensemble sizes, and how far a steady-state run may extend itself.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Budget {
     /// Runs per point at N = 1089.
     pub small: usize,
@@ -15,6 +15,12 @@ pub struct Budget {
     pub large: usize,
     /// Tiny systems and short runs, to test the pipeline (numbers meaningless).
     pub smoke: bool,
+    /// The cap of a steady-state run that extends until its test passes
+    /// ([`steady_run`]), in multiples of its planned `t_end`.
+    pub cap_factor: f64,
+    /// The least cap of the δ = 1 runs at N = 11025, which condense over
+    /// hundreds of seconds, s.
+    pub condensing_cap_s: f64,
 }
 
 impl Budget {
@@ -23,20 +29,26 @@ impl Budget {
         small: 8,
         large: 2,
         smoke: false,
+        cap_factor: 3.0,
+        condensing_cap_s: 0.0,
     };
     /// The paper's statistics: ~10³ runs per r at N = 1089, 2 × 10² at N = 11025.
     pub const FULL: Budget = Budget {
         small: 1000,
         large: 200,
         smoke: false,
+        cap_factor: 10.0,
+        condensing_cap_s: 500.0,
     };
 
-    /// `--runs K`: K runs per point everywhere.
+    /// `--runs K`: K runs per point everywhere, each steady-state run
+    /// extending itself up to 10 times its planned length, the condensing
+    /// δ = 1 runs at N = 11025 to at least 500 s.
     pub fn uniform(k: usize) -> Budget {
         Budget {
             small: k,
             large: k,
-            smoke: false,
+            ..Budget::FULL
         }
     }
 
@@ -46,6 +58,8 @@ impl Budget {
         small: 1,
         large: 1,
         smoke: true,
+        cap_factor: 2.0,
+        condensing_cap_s: 0.0,
     };
 }
 
@@ -93,6 +107,7 @@ impl Point {
             ("vf", (p.v_floor != defaults.v_floor).then_some(p.v_floor)),
             ("teq", p.t_equil),
             ("dt", p.sample),
+            ("tmax", p.t_max),
             (
                 "tr",
                 p.transient
@@ -123,12 +138,21 @@ pub struct FigurePlan {
     pub points: Vec<Point>,
 }
 
-/// Simulated time for a steady-state measurement: 5 mean-field relaxation
-/// times of transient and 20 of averaging, within bounds.
-pub fn steady_run(mut p: Params) -> Params {
+/// A steady-state measurement: planned as 5 mean-field relaxation times
+/// of transient and 20 of averaging (within 2 and 200 s), and extended
+/// until its window passes its stationarity test (settled, no drift, at
+/// least 50 integrated autocorrelation times: [`Params::t_max`]), at most
+/// to `b.cap_factor` times that, and for the δ = 1 gas at N ≥ 10⁴ to at
+/// least `b.condensing_cap_s`.
+pub fn steady_run(mut p: Params, b: Budget) -> Params {
     let lambda = p.mean_field().relaxation_rate().unwrap_or(1.0);
     p.t_end = (25.0 / lambda).clamp(2.0, 200.0);
     p.transient = Some(5.0 / lambda);
+    let mut cap = b.cap_factor * p.t_end;
+    if p.delta >= 1.0 && p.n >= 10_000 {
+        cap = cap.max(b.condensing_cap_s);
+    }
+    p.t_max = Some(cap.max(p.t_end));
     p
 }
 
@@ -163,6 +187,7 @@ pub fn figure(name: &str, b: Budget) -> Option<FigurePlan> {
             q.n = 400;
             q.t_end = q.t_end.min(if name == "relaxation" { 8.0 } else { 3.0 });
             q.transient = q.transient.map(|t| t.min(0.5 * q.t_end));
+            q.t_max = q.t_max.map(|_| b.cap_factor * q.t_end);
         }
     }
     Some(FigurePlan {
@@ -241,7 +266,7 @@ mod tests {
 
     #[test]
     fn points_that_differ_in_any_parameter_have_different_keys() {
-        let base = steady_run(base(1089));
+        let base = steady_run(base(1089), Budget::DEFAULT);
         let at = |params: Params| Point {
             label: String::new(),
             params,

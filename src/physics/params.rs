@@ -89,6 +89,11 @@ impl std::str::FromStr for Equilibration {
     }
 }
 
+/// The most trace samples a run that extends until steady may reach
+/// (`t_max / sample`): each costs a trace row and a window sample (about
+/// 100 bytes).
+pub const MAX_EXTENDED_SAMPLES: f64 = 1e7;
+
 /// All parameters of one run. Times in s, lengths in m, speeds in m/s,
 /// rates in s⁻¹, mass in kg; temperatures in the paper's units `T = E/(N m v_r²)`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -140,6 +145,14 @@ pub struct Params {
     /// mean-field relaxation times 5/λ (at most t_end/2) where a steady
     /// state exists, else 0.
     pub transient: Option<f64>,
+    /// The cap of a run that extends until steady, s after switch-on:
+    /// where the steady-state window at `t_end` fails its stationarity
+    /// test (a transient not settled, a drift, or fewer than 50
+    /// integrated autocorrelation times), the run goes on in chunks, each at least half
+    /// as long again, until the test passes or `t_max` is reached. `None`:
+    /// the run ends at `t_end` whatever the test says.
+    #[serde(default)]
+    pub t_max: Option<f64>,
 }
 
 impl Default for Params {
@@ -165,6 +178,7 @@ impl Default for Params {
             t_end: 10.0,
             sample: None,
             transient: None,
+            t_max: None,
         }
     }
 }
@@ -293,6 +307,30 @@ impl Params {
                 tr,
                 format!("[0, t_end = {})", self.t_end),
             ));
+        }
+        if let Some(t) = self.t_max
+            && !(t.is_finite() && t >= self.t_end)
+        {
+            return Err(error(
+                "--t-max",
+                "cap of the run's extension",
+                t,
+                format!("[t_end = {}, ∞)", self.t_end),
+            ));
+        }
+        if let Some(t) = self.t_max
+            && t / self.sample_interval() > MAX_EXTENDED_SAMPLES
+        {
+            return Err(ParamError {
+                flag: "--t-max",
+                what: "cap of the run's extension",
+                value: t.to_string(),
+                allowed: format!(
+                    "at most {MAX_EXTENDED_SAMPLES:e} trace samples of {} s",
+                    self.sample_interval()
+                ),
+                note: Some("a longer --sample allows a longer cap".into()),
+            });
         }
         let diameters = self.side() / (2.0 * self.a);
         if diameters < MIN_BOX_DIAMETERS * (1.0 + 1e-8) {
