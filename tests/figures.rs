@@ -74,7 +74,9 @@ fn the_fit_recovers_a_known_stretched_exponential_within_its_error_bars() {
             (b.powf(-2.0 / alpha_true) * gamma(3.0 / alpha_true) / gamma(1.0 / alpha_true)).sqrt();
         let b_u = b * s.powf(alpha_true);
         let f0_u = s * alpha_true * b.powf(1.0 / alpha_true) / (2.0 * gamma(1.0 / alpha_true));
-        let (a, ea) = fit.unweighted;
+        // the declared method (count-weighted) carries the fit and its
+        // parameters; the unweighted one recovers α too
+        let (a, ea) = fit.alpha;
         let (ef0, eb) = fit.f0_b_err;
         assert!(
             (a - alpha_true).abs() < 3.0 * ea + 0.01,
@@ -91,10 +93,17 @@ fn the_fit_recovers_a_known_stretched_exponential_within_its_error_bars() {
             fit.fit.f0
         );
         assert!(ea > 0.0 && ea < 0.1, "error bar {ea}");
-        let (w, ew) = fit.weighted;
+        let (u, eu) = fit.unweighted;
         assert!(
-            (w - alpha_true).abs() < 3.0 * ew + 0.01,
-            "weighted α {w} ± {ew} vs {alpha_true}"
+            (u - alpha_true).abs() < 3.0 * eu + 0.01,
+            "unweighted α {u} ± {eu} vs {alpha_true}"
+        );
+        // the unit-free f0 B^(-1/α) of a normalised stretched exponential
+        let (uf, euf) = fit.unit_free;
+        let exact = 1.0 / (2.0 * gamma(1.0 + 1.0 / alpha_true));
+        assert!(
+            (uf - exact).abs() < 3.0 * euf + 0.01 * exact,
+            "f0 B^(-1/α) {uf} ± {euf} vs {exact}"
         );
     }
 }

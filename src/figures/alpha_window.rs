@@ -51,10 +51,10 @@ impl Figure for AlphaWindow {
 
     fn reduce(&self, runs: &[(&Point, Vec<&RunRecord>)]) -> Result<Reduced, String> {
         let mut csv = String::from(
-            "t_start,t_end,runs,alpha,alpha_err,alpha_weighted,alpha_weighted_err,alpha_weighted_at_bound,crystalline,crystalline_err\n",
+            "t_start,t_end,runs,alpha,alpha_err,alpha_at_bound,crystalline,crystalline_err\n",
         );
         let mut rows = Vec::new();
-        let (mut a_u, mut a_w, mut cryst) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut a_u, mut cryst) = (Vec::new(), Vec::new());
         let (mut e_u, mut e_c) = (Vec::new(), Vec::new());
         for (p, records) in runs {
             let tl = timelines(&p.label, records)?;
@@ -78,25 +78,23 @@ impl Figure for AlphaWindow {
                 let mid = 0.5 * (t[0] + t[1]);
                 // The fit searches α in [0.2, 5]: at its end no stretched
                 // exponential fits the core (a cold cluster's peak).
-                let at_bound = fit.weighted.0 <= ALPHA_SEARCH_LOW + 1e-6;
+                let at_bound = fit.alpha.0 <= ALPHA_SEARCH_LOW + 1e-6;
                 let _ = writeln!(
                     csv,
-                    "{},{},{},{},{},{},{},{at_bound},{cm},{ce}",
+                    "{},{},{},{},{},{at_bound},{cm},{ce}",
                     t[0],
                     t[1],
                     tl.len(),
-                    fit.unweighted.0,
-                    fit.unweighted.1,
-                    fit.weighted.0,
-                    fit.weighted.1
+                    fit.alpha.0,
+                    fit.alpha.1,
                 );
-                rows.push(json!({"t": t, "alpha_unweighted": paper_style(fit.unweighted.0, fit.unweighted.1),
-                    "alpha_count_weighted": paper_style(fit.weighted.0, fit.weighted.1),
-                    "alpha_count_weighted_at_bound": at_bound, "crystalline": cm, "crystalline_err": ce}));
-                a_u.push((mid, fit.unweighted.0));
-                e_u.push(finite(fit.unweighted.1));
+                rows.push(
+                    json!({"t": t, "alpha": paper_style(fit.alpha.0, fit.alpha.1),
+                    "alpha_at_bound": at_bound, "crystalline": cm, "crystalline_err": ce}),
+                );
                 if !at_bound {
-                    a_w.push((mid, fit.weighted.0));
+                    a_u.push((mid, fit.alpha.0));
+                    e_u.push(finite(fit.alpha.1));
                 }
                 cryst.push((mid, cm));
                 e_c.push(finite(ce));
@@ -104,11 +102,11 @@ impl Figure for AlphaWindow {
         }
         let paper = PAPER_ALPHA[1];
         let series_alpha = vec![
-            Series::data("unweighted fit", a_u, e_u, COLORS[0]),
-            Series::markers(
-                "count-weighted fit (none where it ends at α = 0.2)",
-                a_w,
-                COLORS[3],
+            Series::data(
+                "α (none where the fit ends at α = 0.2)",
+                a_u,
+                e_u,
+                COLORS[0],
             ),
             Series::dashed(
                 format!(

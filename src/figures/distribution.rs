@@ -7,6 +7,7 @@
 use rand::{RngExt, SeedableRng};
 use rand_pcg::Pcg64Mcg;
 
+use super::alpha_method::{DECLARED, Method};
 use super::ensemble::RunRecord;
 use crate::analysis::fit::{StretchedExponential, Weighting, fit_stretched_exponential};
 
@@ -125,22 +126,32 @@ pub fn pool(records: &[&RunRecord]) -> Pooled {
     Pooled::from_counts(counts)
 }
 
-/// α of both weightings with bootstrap errors over runs.
+/// α by the declared method ([`DECLARED`]), and by both weightings over
+/// the range asked for (for the figure that compares them), with bootstrap
+/// errors over runs.
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct AlphaFit {
-    /// Unweighted fit of ln f (tails count): value, bootstrap error.
-    pub unweighted: (f64, f64),
-    /// Count-weighted fit (core rules): value, bootstrap error.
-    pub weighted: (f64, f64),
-    /// The unweighted fit's parameters.
+    /// α by the declared method: value, bootstrap error.
+    pub alpha: (f64, f64),
+    /// The declared method's fit.
     pub fit: StretchedExponential,
-    /// Bootstrap errors of the unweighted fit's `f_0` and `B`.
+    /// Bootstrap errors of its `f_0` and `B`.
     pub f0_b_err: (f64, f64),
+    /// The unit-free `f_0 B^(−1/α)` of its fit (the same in any velocity
+    /// unit; `1 / (2 Γ(1 + 1/α))` for a normalised stretched exponential),
+    /// with its bootstrap error.
+    pub unit_free: (f64, f64),
+    /// Unweighted fit of ln f (tails count) over the range asked for:
+    /// value, bootstrap error (only `alpha-range` shows it).
+    pub unweighted: (f64, f64),
+    /// Count-weighted fit over the range asked for: value, bootstrap error.
+    pub weighted: (f64, f64),
     /// Kurtosis of v_x, mean over runs.
     pub kurtosis: f64,
 }
 
-/// Fits the pooled distribution of `records` and bootstraps over runs.
+/// Fits the pooled distribution of `records` (the declared method, and
+/// both weightings over the whole range) and bootstraps over runs.
 pub fn alpha(records: &[&RunRecord], seed: u64) -> Option<AlphaFit> {
     let by_index = |runs: &[usize]| {
         let chosen: Vec<&RunRecord> = runs.iter().map(|&k| records[k]).collect();
@@ -163,22 +174,38 @@ pub fn alpha_by(
 ) -> Option<AlphaFit> {
     let all: Vec<usize> = (0..runs).collect();
     let pooled = pool(&all);
-    let fit = pooled.fit_within(Weighting::Unweighted, v_max)?;
+    let declared = Method {
+        v_max: DECLARED.v_max.min(v_max),
+        ..DECLARED
+    };
+    let fit = declared.fit(&pooled)?;
+    let unweighted = pooled.fit_within(Weighting::Unweighted, v_max)?;
     let weighted = pooled.fit_within(Weighting::Counts, v_max)?;
+    let unit_free = |f: &StretchedExponential| f.f0 * f.b.powf(-1.0 / f.alpha);
     let mut rng = Pcg64Mcg::seed_from_u64(seed);
-    let (mut au, mut aw, mut f0s, mut bs) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let (mut ad, mut au, mut aw, mut f0s, mut bs, mut us) = (
+        Vec::new(),
+        Vec::new(),
+        Vec::new(),
+        Vec::new(),
+        Vec::new(),
+        Vec::new(),
+    );
     if runs > 1 {
         for _ in 0..BOOTSTRAP {
             let sample: Vec<usize> = (0..runs).map(|_| rng.random_range(0..runs)).collect();
             let p = pool(&sample);
-            if let (Some(u), Some(w)) = (
+            if let (Some(d), Some(u), Some(w)) = (
+                declared.fit(&p),
                 p.fit_within(Weighting::Unweighted, v_max),
                 p.fit_within(Weighting::Counts, v_max),
             ) {
+                ad.push(d.alpha);
                 au.push(u.alpha);
                 aw.push(w.alpha);
-                f0s.push(u.f0);
-                bs.push(u.b);
+                f0s.push(d.f0);
+                bs.push(d.b);
+                us.push(unit_free(&d));
             }
         }
     }
@@ -190,10 +217,12 @@ pub fn alpha_by(
         (v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64).sqrt()
     };
     Some(AlphaFit {
-        unweighted: (fit.alpha, sd(&au)),
-        weighted: (weighted.alpha, sd(&aw)),
+        alpha: (fit.alpha, sd(&ad)),
+        unit_free: (unit_free(&fit), sd(&us)),
         fit,
         f0_b_err: (sd(&f0s), sd(&bs)),
+        unweighted: (unweighted.alpha, sd(&au)),
+        weighted: (weighted.alpha, sd(&aw)),
         kurtosis: f64::NAN,
     })
 }

@@ -1,14 +1,16 @@
 //! Fig. 3 of the paper: the exponent α of the velocity distribution
 //! `f(v_x) ∝ exp(-B |v_x|^α)` against the restitution r at δ = 1, for
-//! N = 1089 and N = 11025, fitted two ways (unweighted least squares of
-//! ln f, where the tails count, and count-weighted, where the core rules).
+//! N = 1089 and N = 11025, by the one fit declared before the data were
+//! looked at ([`super::alpha_method::DECLARED`]: count-weighted least
+//! squares of ln f over ±8 rms); the other weighting only in `alpha-range`.
 
 use std::fmt::Write as _;
 
 use serde_json::json;
 
-use super::distribution::{BINS, BOOTSTRAP, MIN_COUNT, RANGE, alpha, paper_style};
-use super::ensemble::RunRecord;
+use super::alpha_method::DECLARED;
+use super::distribution::{BINS, BOOTSTRAP, RANGE, alpha, paper_style};
+use super::ensemble::{RunRecord, Steadiness};
 use super::plan::{Budget, Point, base, point, steady_run};
 use super::plot::{COLORS, Chart, Legend, Panel, Series};
 use super::{Curves, Figure, Reduced};
@@ -83,67 +85,58 @@ pub(super) fn alpha_curves(
     x: impl Fn(&Params) -> f64,
 ) -> (String, serde_json::Value, Vec<Series>) {
     let mut csv = String::from(
-        "label,n,r,delta,runs,alpha,alpha_err,alpha_weighted,alpha_weighted_err,f0,b,kurtosis,bins_fitted\n",
+        "label,n,r,delta,runs,stationary_runs,alpha,alpha_err,f0,b,f0_b_unit_free,f0_b_unit_free_err,kurtosis,bins_fitted,t_end_s,transient_s\n",
     );
     let mut pts_json = Vec::new();
     let mut by_n = Curves::new();
-    let mut weighted_by_n = Curves::new();
     for (k, (p, records)) in runs.iter().enumerate() {
         let Some(a) = alpha(records, 1000 + k as u64) else {
             continue;
         };
         let prm = &p.params;
+        let st = Steadiness::of(records);
         // The label holds commas ("N=1089,r=0.9"): quoted.
         let _ = writeln!(
             csv,
-            "\"{}\",{},{},{},{},{},{},{},{},{},{},{},{}",
+            "\"{}\",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             p.label,
             prm.n,
             prm.r,
             prm.delta,
             records.len(),
-            a.unweighted.0,
-            a.unweighted.1,
-            a.weighted.0,
-            a.weighted.1,
+            st.stationary_runs,
+            a.alpha.0,
+            a.alpha.1,
             a.fit.f0,
             a.fit.b,
+            a.unit_free.0,
+            a.unit_free.1,
             a.kurtosis,
-            a.fit.bins
+            a.fit.bins,
+            st.t_end_s,
+            st.transient_s
         );
         pts_json.push(json!({
             "label": p.label, "n": prm.n, "r": prm.r, "delta": prm.delta, "runs": records.len(),
-            "alpha_unweighted": paper_style(a.unweighted.0, a.unweighted.1),
-            "alpha_count_weighted": paper_style(a.weighted.0, a.weighted.1),
-            "fit": a.fit, "kurtosis": a.kurtosis,
+            "alpha": paper_style(a.alpha.0, a.alpha.1),
+            "f0_b_unit_free": paper_style(a.unit_free.0, a.unit_free.1),
+            "fit": a.fit, "kurtosis": a.kurtosis, "steadiness": st,
             "prediction_large_velocity": (3.0 - 2.0 * prm.delta) / 2.0,
         }));
-        let xv = x(prm);
-        by_n.push(prm.n, (xv, a.unweighted.0, a.unweighted.1));
-        weighted_by_n.push(prm.n, (xv, a.weighted.0));
+        by_n.push(prm.n, (x(prm), a.alpha.0, a.alpha.1));
     }
     let mut series = Vec::new();
     for (k, (n, pts)) in by_n.0.iter().enumerate() {
-        let weighted = &weighted_by_n.0[k].1;
-        series.push(Series::markers(
-            format!("N = {n} (count-weighted fit)"),
-            weighted.clone(),
-            COLORS[k + 3],
-        ));
-        series.push(Series::triples(
-            format!("N = {n} (unweighted fit)"),
-            pts,
-            COLORS[k],
-        ));
+        series.push(Series::triples(format!("N = {n}"), pts, COLORS[k]));
     }
     (
         csv,
         json!({"figure": name, "points": pts_json,
             "fit": {"model": "f0 exp(-B |v_x - <v_x>|^alpha), v_x in units of its rms per run",
-                    "range": format!("bins with at least {MIN_COUNT} counts within ±{RANGE}"),
-                    "binning": format!("{BINS} bins of width {}", 2.0 * RANGE / BINS as f64),
-                    "error": format!("bootstrap over runs, {BOOTSTRAP} resamples"),
-                    "plotted": "unweighted least squares of ln f"}}),
+                    "method": DECLARED.label(),
+                    "declared_by": "granular-gas calibrate (alpha-method.json): least worst-case error on samples of known alpha",
+                    "pooled": format!("{BINS} bins of width {} over ±{RANGE}", 2.0 * RANGE / BINS as f64),
+                    "error": format!("bootstrap over runs, {BOOTSTRAP} resamples")}}),
         series,
     )
 }

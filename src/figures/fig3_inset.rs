@@ -42,7 +42,7 @@ impl Figure for Fig3Inset {
         let pooled = pool(records);
         let dens = pooled.density();
         let a = alpha(records, 7).ok_or("fig3-inset: too few data to fit")?;
-        let mut csv = String::from("v_over_rms,count,density,fit_unweighted,gaussian\n");
+        let mut csv = String::from("v_over_rms,count,density,fit,gaussian\n");
         let gauss = |v: f64| (-0.5 * v * v).exp() / (2.0 * std::f64::consts::PI).sqrt();
         let mut data = Vec::new();
         for ((&v, &c), &d) in pooled.centers.iter().zip(&pooled.counts).zip(&dens) {
@@ -55,7 +55,7 @@ impl Figure for Fig3Inset {
         let series = vec![
             Series::markers("f(v_x), pooled runs", data, COLORS[0]),
             Series::line(
-                format!("fit α = {}", paper_style(a.unweighted.0, a.unweighted.1)),
+                format!("fit α = {}", paper_style(a.alpha.0, a.alpha.1)),
                 grid.iter()
                     .map(|&v| (v, a.fit.at(v)))
                     .filter(|p| p.1 > 1e-7)
@@ -74,8 +74,10 @@ impl Figure for Fig3Inset {
         Ok(Reduced {
             csv,
             json: json!({"figure": self.name(), "runs": records.len(), "alpha": a,
-                "alpha_paper_style": paper_style(a.unweighted.0, a.unweighted.1),
-                "alpha_weighted_paper_style": paper_style(a.weighted.0, a.weighted.1),
+                "alpha_paper_style": paper_style(a.alpha.0, a.alpha.1),
+                "f0_b_unit_free": paper_style(a.unit_free.0, a.unit_free.1),
+                "paper_f0_b_unit_free": 7.6 * 18.9f64.powf(-1.0 / 1.05),
+                "method": super::alpha_method::DECLARED.label(),
                 "paper": PAPER_ALPHA}),
             panels: vec![Panel {
                 chart: Chart {
