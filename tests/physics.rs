@@ -339,6 +339,41 @@ fn strong_dissipation_collapses_without_tc_model_and_proceeds_with_it() {
 }
 
 #[test]
+fn near_r_one_the_steady_temperature_follows_the_maxwellian_closure() {
+    // The mean-field heating H_dr T^δ assumes <c^(2δ)> = <c²>^δ; a
+    // Maxwellian gas heats by Γ(1 + δ) times that, so near r = 1 (a nearly
+    // Maxwellian gas) T_eq / T_mf tends to Γ(1 + δ)^(2/(3 - 2δ)), not 1:
+    // √π/2 = 0.8862 at δ = 1/2, π^(1/4) = 1.3313 at δ = -1/2 (Γ(3/2) =
+    // √π/2, Γ(1/2) = √π). Each run extends itself until its window passes
+    // its stationarity test.
+    let pi = std::f64::consts::PI;
+    for (delta, closure) in [(0.5, pi.sqrt() / 2.0), (-0.5, pi.powf(0.25))] {
+        let p = Params {
+            delta,
+            r: 0.99,
+            t_end: 20.0,
+            t_max: Some(400.0),
+            ..preset("homogeneous")
+        };
+        let r = run_ok(&p).report;
+        let e = r.steady_state.unwrap();
+        assert!(e.stationary, "δ = {delta}: {e:?}");
+        let ratio = r.t_ratio.unwrap();
+        let err = r.t_eq_err.unwrap() / r.t_mf.unwrap();
+        // within 3% of the closure (r = 0.99 is not yet r = 1: the ratio
+        // still grows as r falls), and many errors away from the paper's 1
+        assert!(
+            (ratio / closure - 1.0).abs() < 0.03,
+            "δ = {delta}: {ratio} ± {err} against {closure}"
+        );
+        assert!(
+            (ratio - 1.0).abs() > 5.0 * err,
+            "δ = {delta}: {ratio} ± {err}"
+        );
+    }
+}
+
+#[test]
 fn singular_driving_at_delta_minus_one_stays_finite() {
     let p = Params {
         delta: -1.0,

@@ -200,7 +200,10 @@ fn alpha_study(a: &CalibrateArgs) -> Result<(), Failure> {
     println!();
     println!("{}", alpha_markdown(&scores, 8));
     println!(
-        "least worst-case error: {}; declared for the figures: {}{}",
+        "chosen (least worst-case error over the stretched exponentials; within {}× of it, \
+         count-weighted, the widest range, the finest bins, the least count): {}; \
+         declared for the figures: {}{}",
+        alpha_method::TIE,
         best.label(),
         alpha_method::DECLARED.label(),
         if best == alpha_method::DECLARED {

@@ -8,7 +8,7 @@ use std::time::Instant;
 use clap::Args;
 
 use super::Failure;
-use crate::figures::ensemble::{self, EnsembleError, RunRecord};
+use crate::figures::ensemble::{self, EnsembleError, RunRecord, Steadiness};
 use crate::figures::plan::{self, Budget, FigurePlan};
 use crate::figures::report;
 
@@ -22,8 +22,9 @@ pub struct FiguresArgs {
     /// alpha-window, alpha-range, cluster-lifetime, cluster-shape, states)
     #[arg(long, value_name = "NAME")]
     only: Option<String>,
-    /// Runs per point (default: 8 at N = 1089 and 2 at N = 11025; 8 everywhere, the paper's size with
-    /// 8 runs per point, takes about 55 minutes on 2 cores)
+    /// Runs per point (default: 8 at N = 1089 and 2 at N = 11025, each steady-state run extending
+    /// itself up to 10 and 3 times its planned length; with K, K everywhere, each up to 10 times and
+    /// the condensing δ = 1 runs at N = 11025 to 500 s: --runs 8 takes hours on 2 cores)
     #[arg(long, value_name = "K", conflicts_with = "full")]
     runs: Option<usize>,
     /// The paper's statistics: 1000 runs per point at N = 1089, 200 at N = 11025
@@ -161,5 +162,47 @@ pub fn figures(a: &FiguresArgs) -> Result<(), Failure> {
         report::write_figure(&a.out, p, &by_key).map_err(Failure::Input)?;
         eprintln!("wrote {}", a.out.join(format!("{}.png", p.name)).display());
     }
+    eprint!("{}", unsteady_points(&plans, &by_key));
     Ok(())
+}
+
+/// The steady-state points (runs that extend until steady) some of whose
+/// runs reached their cap still failing their test: no value is given for
+/// them. One line each, or one line saying there are none.
+fn unsteady_points(plans: &[FigurePlan], by_key: &HashMap<String, Vec<RunRecord>>) -> String {
+    let mut seen = std::collections::HashSet::new();
+    let mut lines = Vec::new();
+    let mut steady_points = 0;
+    for f in plans {
+        for p in &f.points {
+            let key = p.key();
+            if p.params.t_max.is_none() || !seen.insert(key.clone()) {
+                continue;
+            }
+            steady_points += 1;
+            let records: Vec<&RunRecord> = by_key.get(&key).into_iter().flatten().collect();
+            let st = Steadiness::of(&records);
+            if !st.all_steady() {
+                lines.push(format!(
+                    "  {} {}: {} of {} runs steady, {} capped at {:.0} s\n",
+                    f.name,
+                    p.label,
+                    st.stationary_runs,
+                    st.runs,
+                    st.capped_runs,
+                    p.params.t_max.unwrap_or(f64::NAN)
+                ));
+            }
+        }
+    }
+    if lines.is_empty() {
+        format!("every one of the {steady_points} steady-state points is steady in all its runs\n")
+    } else {
+        format!(
+            "{} of the {steady_points} steady-state points are not steady in all their runs \
+             (no value given; a higher cap, --runs K or --full, runs them longer):\n{}",
+            lines.len(),
+            lines.concat()
+        )
+    }
 }

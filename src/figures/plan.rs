@@ -16,20 +16,24 @@ pub struct Budget {
     /// Tiny systems and short runs, to test the pipeline (numbers meaningless).
     pub smoke: bool,
     /// The cap of a steady-state run that extends until its test passes
-    /// ([`steady_run`]), in multiples of its planned `t_end`.
+    /// ([`steady_run`]), in multiples of its planned `t_end`, at N < 10⁴.
     pub cap_factor: f64,
+    /// The same at N ≥ 10⁴.
+    pub cap_factor_large: f64,
     /// The least cap of the δ = 1 runs at N = 11025, which condense over
     /// hundreds of seconds, s.
     pub condensing_cap_s: f64,
 }
 
 impl Budget {
-    /// The default: all figures in about 17 minutes on two cores.
+    /// The default: 8 runs per point at N = 1089 (each extending itself up
+    /// to 10 times its planned length), 2 at N = 11025 (up to 3 times).
     pub const DEFAULT: Budget = Budget {
         small: 8,
         large: 2,
         smoke: false,
-        cap_factor: 3.0,
+        cap_factor: 10.0,
+        cap_factor_large: 3.0,
         condensing_cap_s: 0.0,
     };
     /// The paper's statistics: ~10³ runs per r at N = 1089, 2 × 10² at N = 11025.
@@ -38,6 +42,7 @@ impl Budget {
         large: 200,
         smoke: false,
         cap_factor: 10.0,
+        cap_factor_large: 10.0,
         condensing_cap_s: 500.0,
     };
 
@@ -59,6 +64,7 @@ impl Budget {
         large: 1,
         smoke: true,
         cap_factor: 2.0,
+        cap_factor_large: 2.0,
         condensing_cap_s: 0.0,
     };
 }
@@ -142,14 +148,19 @@ pub struct FigurePlan {
 /// of transient and 20 of averaging (within 2 and 200 s), and extended
 /// until its window passes its stationarity test (settled, no drift, at
 /// least 50 integrated autocorrelation times: [`Params::t_max`]), at most
-/// to `b.cap_factor` times that, and for the δ = 1 gas at N ≥ 10⁴ to at
-/// least `b.condensing_cap_s`.
+/// to `b.cap_factor` (N < 10⁴) or `b.cap_factor_large` times that, and for
+/// the δ = 1 gas at N ≥ 10⁴ to at least `b.condensing_cap_s`.
 pub fn steady_run(mut p: Params, b: Budget) -> Params {
     let lambda = p.mean_field().relaxation_rate().unwrap_or(1.0);
     p.t_end = (25.0 / lambda).clamp(2.0, 200.0);
     p.transient = Some(5.0 / lambda);
-    let mut cap = b.cap_factor * p.t_end;
-    if p.delta >= 1.0 && p.n >= 10_000 {
+    let large = p.n >= 10_000;
+    let mut cap = if large {
+        b.cap_factor_large
+    } else {
+        b.cap_factor
+    } * p.t_end;
+    if p.delta >= 1.0 && large {
         cap = cap.max(b.condensing_cap_s);
     }
     p.t_max = Some(cap.max(p.t_end));
