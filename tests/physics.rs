@@ -373,22 +373,61 @@ fn near_r_one_the_steady_temperature_follows_the_maxwellian_closure() {
     }
 }
 
+/// Variance over mean of the disk counts in an `m × m` grid of cells of
+/// the box (1 for an ideal gas; the hard-disk fluid's S(k → 0), about 0.2
+/// at ν = 0.34, plus a little for cells of finite size; large where the gas
+/// gathers into clusters).
+fn density_fluctuation(positions: &[[f64; 2]], side: f64, m: usize) -> f64 {
+    let mut counts = vec![0.0; m * m];
+    for p in positions {
+        let i = ((p[0] / side * m as f64) as usize).min(m - 1);
+        let j = ((p[1] / side * m as f64) as usize).min(m - 1);
+        counts[j * m + i] += 1.0;
+    }
+    let mean = positions.len() as f64 / (m * m) as f64;
+    counts.iter().map(|c| (c - mean).powi(2)).sum::<f64>() / (m * m) as f64 / mean
+}
+
 #[test]
-fn singular_driving_at_delta_minus_one_stays_finite() {
-    let p = Params {
-        delta: -1.0,
-        t_end: 2.0,
-        ..preset("negative-delta")
+fn singular_driving_at_delta_minus_one_stays_finite_and_makes_the_gas_inhomogeneous() {
+    // δ = -1 kicks the slowest disks hardest (with the floor v_floor), and
+    // the gas gathers into dense, slow regions; homogeneous driving (δ = 0)
+    // of the same gas stays a uniform hard-disk fluid. The paper's large
+    // gas, N = 11025 (at N = 1089 the box is too small for the pattern to
+    // stand out); 16 × 16 cells of 43 disks.
+    let fluctuation = |delta: f64| {
+        let p = Params {
+            n: 11025,
+            f_dr: 67.0,
+            delta,
+            r: 0.9,
+            t_end: if delta < 0.0 { 5.0 } else { 2.0 },
+            ..preset("negative-delta")
+        };
+        let out = run_ok(&p);
+        for v in &out.final_state.velocities {
+            assert!(v[0].is_finite() && v[1].is_finite());
+        }
+        for row in &out.trace {
+            assert!(row.temperature.is_finite() && row.temperature > 0.0);
+        }
+        assert!(out.report.max_overlap < 1e-9);
+        let s = &out.final_state;
+        (density_fluctuation(&s.positions, s.side, 16), out.report)
     };
-    let out = run_ok(&p);
-    for v in &out.final_state.velocities {
-        assert!(v[0].is_finite() && v[1].is_finite());
-    }
-    for row in &out.trace {
-        assert!(row.temperature.is_finite() && row.temperature > 0.0);
-    }
-    assert!(out.report.t_eq.unwrap().is_finite());
-    assert!(out.report.max_overlap < 1e-9);
+    let (homogeneous, _) = fluctuation(0.0);
+    let (singular, report) = fluctuation(-1.0);
+    assert!(report.t_eq.unwrap().is_finite());
+    // the fluid: between S(0) of Henderson's equation of state at ν = 0.34
+    // (0.21) less the noise of one snapshot, and well under an ideal gas's 1
+    assert!(
+        (0.12..0.5).contains(&homogeneous),
+        "δ = 0: variance/mean of cell counts {homogeneous}"
+    );
+    assert!(
+        singular > 3.0 * homogeneous,
+        "δ = -1: {singular} against δ = 0: {homogeneous}"
+    );
 }
 
 #[test]
