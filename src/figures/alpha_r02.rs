@@ -56,7 +56,7 @@ impl Figure for AlphaR02 {
                     y_label: "α",
                     log_x: false,
                     log_y: false,
-                    legend: Legend::UpperRight,
+                    legend: Legend::Emptiest,
                 },
                 series,
             }],

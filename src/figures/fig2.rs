@@ -112,7 +112,7 @@ impl Figure for Fig2 {
             if st.all_steady() {
                 by_delta.push((n, delta.to_bits()), (r, m, e));
             } else {
-                flagged.push((n, delta < 0.0, (r, m)));
+                flagged.push((n, delta, (r, m)));
             }
         }
         // Panels: (N, δ < 0), the paper's size first.
@@ -125,22 +125,43 @@ impl Figure for Fig2 {
             (_, true) => "T_eq / T_mf, δ < 0",
         };
         let mut sizes: Vec<usize> = Vec::new();
-        for ((n, _), _) in &by_delta.0 {
-            if !sizes.contains(n) {
-                sizes.push(*n);
+        for (p, _) in runs {
+            if !sizes.contains(&p.params.n) {
+                sizes.push(p.params.n);
             }
         }
         let mut panels = Vec::new();
         for n in &sizes {
             for negative in [false, true] {
                 let mut series = Vec::new();
-                for (k, ((pn, bits), pts)) in by_delta.0.iter().enumerate() {
-                    let delta = f64::from_bits(*bits);
-                    if pn != n || (delta < 0.0) != negative {
+                let mut any_ring = false;
+                // each δ its own colour in every panel
+                for (k, &delta) in DELTAS.iter().enumerate() {
+                    if (delta < 0.0) != negative {
                         continue;
                     }
-                    let c = COLORS[k % DELTAS.len()];
-                    series.push(Series::triples(format!("δ = {delta}"), pts, c));
+                    let c = COLORS[k];
+                    let steady = by_delta
+                        .0
+                        .iter()
+                        .find(|((pn, bits), _)| pn == n && *bits == delta.to_bits());
+                    let rings: Vec<(f64, f64)> = flagged
+                        .iter()
+                        .filter(|f| f.0 == *n && f.1 == delta)
+                        .map(|f| f.2)
+                        .collect();
+                    if steady.is_none() && rings.is_empty() {
+                        continue;
+                    }
+                    let label = format!("δ = {delta}");
+                    match steady {
+                        Some((_, pts)) => series.push(Series::triples(label, pts, c)),
+                        None => series.push(Series::markers(label, Vec::new(), c)),
+                    }
+                    if !rings.is_empty() {
+                        any_ring = true;
+                        series.push(Series::rings("", rings, c));
+                    }
                     let closure = maxwellian_closure(delta);
                     if (closure - 1.0).abs() > 1e-9 {
                         // one legend entry below for all the closure lines
@@ -150,15 +171,10 @@ impl Figure for Fig2 {
                 if series.is_empty() {
                     continue;
                 }
-                let rings: Vec<(f64, f64)> = flagged
-                    .iter()
-                    .filter(|f| f.0 == *n && f.1 == negative)
-                    .map(|f| f.2)
-                    .collect();
-                if !rings.is_empty() {
+                if any_ring {
                     series.push(Series::rings(
-                        "not steady: a run capped unsteady (no value)",
-                        rings,
+                        "ringed: not steady (no value)",
+                        Vec::new(),
                         COLORS[6],
                     ));
                 }
@@ -179,11 +195,7 @@ impl Figure for Fig2 {
                         y_label: "T_eq / T_mf",
                         log_x: false,
                         log_y: false,
-                        legend: if negative {
-                            Legend::LowerLeft
-                        } else {
-                            Legend::UpperMiddle
-                        },
+                        legend: Legend::Emptiest,
                     },
                     series,
                 });

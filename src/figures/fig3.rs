@@ -64,7 +64,7 @@ impl Figure for Fig3 {
             panels: vec![Panel {
                 chart: Chart {
                     title: "α of f(v_x) against r (δ = 1)",
-                    legend: Legend::UpperLeft,
+                    legend: Legend::Emptiest,
                     x_label: "restitution r",
                     y_label: "α",
                     log_x: false,
@@ -89,6 +89,7 @@ pub(super) fn alpha_curves(
     );
     let mut pts_json = Vec::new();
     let mut by_n = Curves::new();
+    let mut unsteady = Vec::new();
     for (k, (p, records)) in runs.iter().enumerate() {
         let Some(a) = alpha(records, 1000 + k as u64) else {
             continue;
@@ -124,10 +125,20 @@ pub(super) fn alpha_curves(
             "prediction_large_velocity": (3.0 - 2.0 * prm.delta) / 2.0,
         }));
         by_n.push(prm.n, (x(prm), a.alpha.0, a.alpha.1));
+        if !st.all_steady() {
+            unsteady.push((x(prm), a.alpha.0));
+        }
     }
     let mut series = Vec::new();
     for (k, (n, pts)) in by_n.0.iter().enumerate() {
         series.push(Series::triples(format!("N = {n}"), pts, COLORS[k]));
+    }
+    if !unsteady.is_empty() {
+        series.push(Series::rings(
+            "ringed: not every run steady (see stationary_runs)",
+            unsteady,
+            COLORS[6],
+        ));
     }
     (
         csv,

@@ -137,6 +137,56 @@ pub enum Legend {
     /// Its upper left corner at this point of the data `(x, y)` (where no
     /// corner is free of data).
     At(f64, f64),
+    /// The corner (of the six above) whose box, sized from the number of
+    /// entries, holds the fewest data points.
+    Emptiest,
+}
+
+/// The legend corner whose box (60% of the width, 6% of the height an
+/// entry plus a margin) holds the fewest of `points` (in the chart's
+/// coordinates), the first in the order upper left, upper right, lower
+/// left, lower right, upper middle, middle right on a tie.
+fn emptiest_corner(
+    points: &[(f64, f64)],
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+    entries: usize,
+) -> SeriesLabelPosition {
+    let (w, h) = (0.6, (0.06 * entries as f64 + 0.04).min(0.9));
+    let boxes = [
+        (SeriesLabelPosition::UpperLeft, (0.0, w), (1.0 - h, 1.0)),
+        (
+            SeriesLabelPosition::UpperRight,
+            (1.0 - w, 1.0),
+            (1.0 - h, 1.0),
+        ),
+        (SeriesLabelPosition::LowerLeft, (0.0, w), (0.0, h)),
+        (SeriesLabelPosition::LowerRight, (1.0 - w, 1.0), (0.0, h)),
+        (
+            SeriesLabelPosition::UpperMiddle,
+            (0.5 - w / 2.0, 0.5 + w / 2.0),
+            (1.0 - h, 1.0),
+        ),
+        (
+            SeriesLabelPosition::MiddleRight,
+            (1.0 - w, 1.0),
+            (0.5 - h / 2.0, 0.5 + h / 2.0),
+        ),
+    ];
+    let inside = |(a, b): (f64, f64), (c, d): (f64, f64)| {
+        points
+            .iter()
+            .filter(|&&(x, y)| {
+                let (u, v) = ((x - x0) / (x1 - x0), (y - y0) / (y1 - y0));
+                (a..=b).contains(&u) && (c..=d).contains(&v)
+            })
+            .count()
+    };
+    boxes
+        .into_iter()
+        .min_by_key(|(_, bx, by)| inside(*bx, *by))
+        .map(|(p, _, _)| p)
+        .expect("six corners")
 }
 
 /// A chart's frame.
@@ -291,8 +341,10 @@ fn draw_panel(
                 let anno = c
                     .draw_series(pts.iter().map(|&(x, y)| Circle::new((x, y), 8, ring)))
                     .map_err(|e| e.to_string())?;
-                anno.label(&s.name)
-                    .legend(move |(x, y)| Circle::new((x + 10, y), 8, ring));
+                if !s.name.is_empty() {
+                    anno.label(&s.name)
+                        .legend(move |(x, y)| Circle::new((x + 10, y), 8, ring));
+                }
             } else {
                 let anno = c
                     .draw_series(
@@ -300,8 +352,10 @@ fn draw_panel(
                             .map(|&(x, y)| Circle::new((x, y), 4, color.filled())),
                     )
                     .map_err(|e| e.to_string())?;
-                anno.label(&s.name)
-                    .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled()));
+                if !s.name.is_empty() {
+                    anno.label(&s.name)
+                        .legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled()));
+                }
                 if let Some(errors) = &s.errors {
                     let bars = s.points.iter().zip(errors).filter_map(|(&(x, y), &e)| {
                         let ok = usable(x, y) && e > 0.0 && (!log_y || y - e > 0.0);
@@ -324,6 +378,16 @@ fn draw_panel(
                 let (px, py) = c.backend_coord(&(tx(x), tf(y)));
                 let (bx, by) = c.plotting_area().get_base_pixel();
                 SeriesLabelPosition::Coordinate(px - bx, py - by)
+            }
+            Legend::Emptiest => {
+                let entries = series.iter().filter(|s| !s.name.is_empty()).count();
+                let points: Vec<(f64, f64)> = series
+                    .iter()
+                    .flat_map(|s| s.points.iter())
+                    .filter(|&&(x, y)| usable(x, y))
+                    .map(|&(x, y)| (tx(x), tf(y)))
+                    .collect();
+                emptiest_corner(&points, (x0, x1), (y0, y1), entries)
             }
         };
         c.configure_series_labels()
