@@ -7,17 +7,55 @@ use std::fmt::Write as _;
 use serde_json::json;
 
 use super::distribution::mean_err;
-use super::ensemble::RunRecord;
+use super::ensemble::{RunRecord, Steadiness};
 use super::plan::{Budget, Point, base, point, steady_run};
 use super::plot::{COLORS, Chart, Legend, Panel, Series};
 use super::{Curves, Figure, Reduced};
-use crate::physics::Params;
+use crate::physics::{Params, theory};
 
 /// The area fractions.
 pub const AREA_FRACTIONS: [f64; 6] = [0.05, 0.1, 0.2, 0.34, 0.5, 0.6];
 
 /// T_eq against ν.
 pub struct NuScaling;
+
+/// The exponent `x` of `T_eq ∝ [ν g(ν)]^x` fitted to `(ν, T_eq, error)`
+/// by weighted least squares of `ln T_eq` against `ln[ν g(ν)]`, its error
+/// (scaled by `sqrt(χ²/dof)` where the points scatter more than their
+/// errors say) and `χ²/dof`; `None` with under 3 points.
+pub fn scaling_exponent(points: &[(f64, f64, f64)]) -> Option<(f64, f64, f64)> {
+    if points.len() < 3 {
+        return None;
+    }
+    let xy: Vec<(f64, f64, f64)> = points
+        .iter()
+        .map(|&(nu, t, e)| {
+            let x = (nu * theory::contact_value(nu)).ln();
+            (x, t.ln(), (t / e).powi(2))
+        })
+        .collect();
+    let (mut sw, mut sx, mut sy, mut sxx, mut sxy) = (0.0, 0.0, 0.0, 0.0, 0.0);
+    for &(x, y, w) in &xy {
+        sw += w;
+        sx += w * x;
+        sy += w * y;
+        sxx += w * x * x;
+        sxy += w * x * y;
+    }
+    let det = sw * sxx - sx * sx;
+    if det <= 0.0 {
+        return None;
+    }
+    let slope = (sw * sxy - sx * sy) / det;
+    let intercept = (sy - slope * sx) / sw;
+    let chi2: f64 = xy
+        .iter()
+        .map(|&(x, y, w)| w * (y - intercept - slope * x).powi(2))
+        .sum();
+    let dof = (xy.len() - 2) as f64;
+    let err = (sw / det).sqrt() * (chi2 / dof).sqrt().max(1.0);
+    Some((slope, err, chi2 / dof))
+}
 
 impl Figure for NuScaling {
     fn name(&self) -> &'static str {
@@ -44,22 +82,48 @@ impl Figure for NuScaling {
     }
 
     fn reduce(&self, runs: &[(&Point, Vec<&RunRecord>)]) -> Result<Reduced, String> {
-        let mut csv = String::from("delta,nu,runs,t_eq,t_eq_err,t_mf\n");
+        let mut csv = String::from("delta,nu,runs,stationary_runs,t_eq,t_eq_err,t_mf\n");
         let mut by_delta = Curves::new();
+        let mut steady_by_delta = Curves::new();
         for (p, records) in runs {
             let (delta, nu) = (p.params.delta, p.params.nu);
             let t: Vec<f64> = records.iter().filter_map(|x| x.t_eq).collect();
             let (m, e) = mean_err(&t);
+            let st = Steadiness::of(records);
             let t_mf = p
                 .params
                 .mean_field()
                 .steady_temperature()
                 .unwrap_or(f64::NAN);
-            let _ = writeln!(csv, "{delta},{nu},{},{m},{e},{t_mf}", t.len());
-            by_delta.push(delta, (nu, m, e, t_mf));
+            let _ = writeln!(
+                csv,
+                "{delta},{nu},{},{},{m},{e},{t_mf}",
+                t.len(),
+                st.stationary_runs
+            );
+            by_delta.push(delta.to_bits(), (nu, m, e, t_mf));
+            if st.all_steady() && e.is_finite() && e > 0.0 {
+                steady_by_delta.push(delta.to_bits(), (nu, m, e));
+            }
         }
+        // The exponent of T_eq ∝ [ν g(ν)]^x over the points whose runs all
+        // passed, against the mean field's x = -2/(3 - 2δ).
+        let exponents: Vec<serde_json::Value> = steady_by_delta
+            .0
+            .iter()
+            .filter_map(|(bits, pts)| {
+                let delta = f64::from_bits(*bits);
+                let fit = scaling_exponent(pts)?;
+                Some(
+                    json!({"delta": delta, "exponent": fit.0, "exponent_err": fit.1,
+                    "chi2_per_dof": fit.2, "points": pts.len(),
+                    "mean_field": -2.0 / (3.0 - 2.0 * delta)}),
+                )
+            })
+            .collect();
         let mut series = Vec::new();
-        for (k, (delta, pts)) in by_delta.0.iter().enumerate() {
+        for (k, (bits, pts)) in by_delta.0.iter().enumerate() {
+            let delta = f64::from_bits(*bits);
             let c = COLORS[k];
             series.push(Series::data(
                 format!("δ = {delta}: T_eq"),
@@ -77,7 +141,10 @@ impl Figure for NuScaling {
         }
         Ok(Reduced {
             csv,
-            json: json!({"figure": self.name(), "csv": format!("{}.csv", self.name())}),
+            json: json!({"figure": self.name(), "csv": format!("{}.csv", self.name()),
+                "exponents": exponents,
+                "exponent_fit": "weighted least squares of ln T_eq against ln[ν g(ν)] over the points \
+                    whose runs all passed their stationarity test; the error scaled by sqrt(χ²/dof) where that exceeds 1"}),
             panels: vec![Panel {
                 chart: Chart {
                     title: "T_eq against area fraction (r = 0.9, N = 1089)",
@@ -90,5 +157,26 @@ impl Figure for NuScaling {
                 series,
             }],
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_fitted_exponent_of_an_exact_power_law_is_its_exponent() {
+        // T = 3 [ν g(ν)]^(-2/3) with 1% errors: the fit returns -2/3
+        let pts: Vec<(f64, f64, f64)> = [0.05, 0.1, 0.2, 0.34]
+            .iter()
+            .map(|&nu| {
+                let t = 3.0 * (nu * theory::contact_value(nu)).powf(-2.0 / 3.0);
+                (nu, t, 0.01 * t)
+            })
+            .collect();
+        let (x, e, chi2) = scaling_exponent(&pts).unwrap();
+        assert!((x + 2.0 / 3.0).abs() < 1e-9, "{x}");
+        assert!(chi2 < 1e-12 && e > 0.0 && e < 0.05, "{e} {chi2}");
+        assert!(scaling_exponent(&pts[..2]).is_none());
     }
 }
