@@ -195,7 +195,9 @@ fn unsteady_points(plans: &[FigurePlan], by_key: &HashMap<String, Vec<RunRecord>
             }
         }
     }
-    if lines.is_empty() {
+    if steady_points == 0 {
+        String::new()
+    } else if lines.is_empty() {
         format!("every one of the {steady_points} steady-state points is steady in all its runs\n")
     } else {
         format!(

@@ -81,7 +81,9 @@ impl Figure for Relaxation {
                 pts.push((times[j], mean[j]));
             }
             let (rate, late) = fitted_rate(&times, &mean);
+            let rate_err = bootstrap_rate_error(recs, &times, t_mf, 3000 + k as u64);
             rates.push(json!({"r": p.params.r, "runs": recs.len(), "fitted_rate": rate,
+                "fitted_rate_err": rate_err,
                 "mean_field_rate": mf.relaxation_rate(),
                 "t_eq_over_t_mf_late": late.iter().map(|v| v.powi(-2)).sum::<f64>() / late.len().max(1) as f64}));
             let c = COLORS[k % COLORS.len()];
@@ -116,6 +118,33 @@ impl Figure for Relaxation {
             }],
         })
     }
+}
+
+/// The bootstrap error of the fitted rate over the runs `recs` (200
+/// resamples with repeats; the runs are independent, their samples not):
+/// the scatter of [`fitted_rate`] of each resample's mean trace. NaN with
+/// under two runs.
+fn bootstrap_rate_error(recs: &[&RunRecord], times: &[f64], t_mf: f64, seed: u64) -> f64 {
+    use rand::{RngExt, SeedableRng};
+    let n = recs.len();
+    if n < 2 {
+        return f64::NAN;
+    }
+    let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(seed);
+    let rates: Vec<f64> = (0..200)
+        .map(|_| {
+            let mut mean = vec![0.0; times.len()];
+            for _ in 0..n {
+                let r = recs[rng.random_range(0..n)];
+                for (j, q) in r.trace.iter().enumerate().take(times.len()) {
+                    mean[j] += q[1] / t_mf / n as f64;
+                }
+            }
+            fitted_rate(times, &mean).0
+        })
+        .collect();
+    let m = rates.iter().sum::<f64>() / rates.len() as f64;
+    (rates.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (rates.len() - 1) as f64).sqrt()
 }
 
 /// The relaxation rate of the mean trace `T/T_mf` at `times`: for δ = 1 the
