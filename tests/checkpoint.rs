@@ -389,3 +389,28 @@ fn a_run_that_extends_itself_is_the_fixed_run_of_its_final_length() {
         Some(e.stationary)
     );
 }
+
+#[test]
+fn a_checkpoint_of_a_run_that_extended_itself_resumes_with_the_flags_it_was_asked_with() {
+    // the fig3 gas asked for 10 s extends itself; its checkpoints hold the
+    // t_end it reached, and resuming with the flags first given (--t-end
+    // 10) is not a contradiction
+    let dir = scratch("extended");
+    let ck = dir.join("run.ckpt");
+    let flags = [
+        "--preset", "fig3", "--t-end", "10", "--t-max", "400", "--json",
+    ];
+    let mut first = vec!["run", "--checkpoint", s(&ck), "--checkpoint-every", "5"];
+    first.extend_from_slice(&flags);
+    let a = granular_gas(&first);
+    assert!(a.status.success(), "{}", String::from_utf8_lossy(&a.stderr));
+    let ra = report(&a);
+    assert!(ra["t_end"].as_f64().unwrap() > 10.0, "{ra}");
+    let mut again = vec!["run", "--resume", s(&ck)];
+    again.extend_from_slice(&flags);
+    let b = granular_gas(&again);
+    assert!(b.status.success(), "{}", String::from_utf8_lossy(&b.stderr));
+    let rb = report(&b);
+    assert_eq!(ra["t_end"], rb["t_end"]);
+    assert_eq!(ra["t_eq"], rb["t_eq"]);
+}

@@ -85,7 +85,7 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
     let mut state = match &a.resume {
         Some(path) => {
             let state = checkpoint::load(path)?;
-            let wrong = a.sim.contradictions(&state.params);
+            let wrong = a.sim.contradictions(&state.params_as_asked());
             if !wrong.is_empty() {
                 return Err(Failure::Input(format!(
                     "flags contradict the checkpoint {}: {}; --resume continues with the checkpoint's own parameters",

@@ -429,6 +429,16 @@ impl<D: Dynamics> RunState<D> {
         self.sim.time()
     }
 
+    /// The parameters as the run was asked for: `params` with the `t_end`
+    /// requested, where the run has extended itself past it (`t_max`).
+    pub fn params_as_asked(&self) -> Params {
+        let mut p = self.params.clone();
+        if p.t_max.is_some() && self.extension.requested_t_end > 0.0 {
+            p.t_end = self.extension.requested_t_end;
+        }
+        p
+    }
+
     /// Time of the next sample, if any is left.
     pub fn next_sample_time(&self) -> Option<f64> {
         self.times.get(self.next).copied()
