@@ -36,9 +36,10 @@
 //!
 //! The thresholds are calibrated ([`calibration`], docs/results.md): on
 //! stationary AR(1) series and sums of two, with correlation times from
-//! 0.1% to 2% of the series (long enough for a verdict), the test raises
-//! a false alarm in at most 5% of the series; a linear drift of 3 standard
-//! errors of the drift estimate is detected in at least 80%.
+//! 0.1% to 1% of the series (long enough for a verdict), the test calls a
+//! drift or an unsettled transient in 3.4-4.6% of the series; a linear
+//! drift of 3 standard errors of the drift estimate is detected in 75-81%
+//! of series 300 correlation times long and more, 69-72% at 100.
 
 pub mod calibration;
 
@@ -50,8 +51,8 @@ use super::blocking::{BlockEstimate, block_average};
 /// Samples per MSER batch (MSER-5).
 pub const MSER_BATCH: usize = 5;
 /// `|z|` of the quarters' difference from which the series is said to
-/// drift: chosen for a false-alarm rate under 5% and a detection rate of a
-/// 3-standard-error drift over 80% ([`calibration`]).
+/// drift: chosen for a false-alarm rate under 5% at the cost of some power
+/// (a 3-standard-error drift is found in 69-81% of series, [`calibration`]).
 pub const DRIFT_Z: f64 = 2.1;
 /// Fewest samples left after the transient for a verdict of stationary.
 pub const MIN_SAMPLES: usize = 40;
@@ -359,8 +360,8 @@ mod tests {
         // the regime a verdict is given in: correlation times up to 1% of
         // the series (100 correlation times, twice WINDOW_TAUS); 400 series
         // a row. The rates the full table (`granular-gas calibrate`)
-        // measures with 1000: false alarms 3.8-4.7%, detection at 3
-        // standard errors of the drift 77-82% up to 0.3% and 69-74% at 1%.
+        // measures with 1000: false alarms 3.4-4.6%, detection at 3
+        // standard errors of the drift 75-81% up to 0.3% and 69-72% at 1%.
         for row in calibration::table(4000, 400, &[0.001, 0.003, 0.01]) {
             let short = row.tau_over_length <= 0.003;
             match row.drift_se {
