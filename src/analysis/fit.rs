@@ -48,12 +48,29 @@ impl StretchedExponential {
     }
 }
 
-/// For fixed α: the best `(ln f0, B)` and the residual.
-fn linear_fit(points: &[(f64, f64, f64)], alpha: f64) -> (f64, f64, f64) {
-    // model y = c0 - B x with x = |v - c|^α; weighted least squares.
+/// A weighted least-squares straight line `y = intercept + slope x`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Line {
+    /// Value at `x = 0`.
+    pub intercept: f64,
+    /// Slope.
+    pub slope: f64,
+    /// Weighted sum of squared residuals `Σ w (y − line)²`.
+    pub residual: f64,
+    /// Variance of the slope for weights that are inverse variances,
+    /// `Σw / (Σw Σwx² − (Σwx)²)`.
+    pub slope_variance: f64,
+}
+
+/// The weighted least-squares line through `(x, y, w)` points, or `None`
+/// where their `x` do not determine one. Takes the points twice (sums,
+/// then residuals), so an iterator that maps them costs no allocation.
+pub fn weighted_line<I>(points: I) -> Option<Line>
+where
+    I: Iterator<Item = (f64, f64, f64)> + Clone,
+{
     let (mut sw, mut sx, mut sy, mut sxx, mut sxy) = (0.0, 0.0, 0.0, 0.0, 0.0);
-    for &(d, y, w) in points {
-        let x = d.powf(alpha);
+    for (x, y, w) in points.clone() {
         sw += w;
         sx += w * x;
         sy += w * y;
@@ -61,17 +78,29 @@ fn linear_fit(points: &[(f64, f64, f64)], alpha: f64) -> (f64, f64, f64) {
         sxy += w * x * y;
     }
     let det = sw * sxx - sx * sx;
-    if det.abs() < 1e-300 {
-        return (f64::NAN, f64::NAN, f64::INFINITY);
+    if det.abs() < 1e-300 || sw <= 0.0 {
+        return None;
     }
     let slope = (sw * sxy - sx * sy) / det;
-    let c0 = (sy - slope * sx) / sw;
-    let b = -slope;
+    let intercept = (sy - slope * sx) / sw;
     let residual = points
-        .iter()
-        .map(|&(d, y, w)| w * (y - (c0 - b * d.powf(alpha))).powi(2))
+        .map(|(x, y, w)| w * (y - (intercept + slope * x)).powi(2))
         .sum();
-    (c0, b, residual)
+    Some(Line {
+        intercept,
+        slope,
+        residual,
+        slope_variance: sw / det,
+    })
+}
+
+/// For fixed α: the best `(ln f0, B)` and the residual of the model
+/// `ln f = ln f0 − B x`, `x = |v − c|^α`.
+fn linear_fit(points: &[(f64, f64, f64)], alpha: f64) -> (f64, f64, f64) {
+    match weighted_line(points.iter().map(|&(d, y, w)| (d.powf(alpha), y, w))) {
+        Some(line) => (line.intercept, -line.slope, line.residual),
+        None => (f64::NAN, f64::NAN, f64::INFINITY),
+    }
 }
 
 /// Fits the histogram given as bin centres `v`, densities `f` and counts

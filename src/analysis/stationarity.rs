@@ -47,6 +47,7 @@ use serde::Serialize;
 
 use super::autocorrelation_time::{AutocorrelationTime, integrated_time_fitted};
 use super::blocking::{BlockEstimate, block_average};
+use super::fit::weighted_line;
 
 /// Samples per MSER batch (MSER-5).
 pub const MSER_BATCH: usize = 5;
@@ -185,20 +186,18 @@ pub fn fluctuation_time(x: &[f64]) -> Option<AutocorrelationTime> {
 /// `D²/12` to the variance at every lag) and inflate the error that is
 /// meant to detect it.
 pub fn detrended(x: &[f64]) -> Vec<f64> {
-    let n = x.len() as f64;
-    let t_mean = (n - 1.0) / 2.0;
-    let x_mean = x.iter().sum::<f64>() / n;
-    let (mut sxy, mut sxx) = (0.0, 0.0);
-    for (i, v) in x.iter().enumerate() {
-        let dt = i as f64 - t_mean;
-        sxy += dt * (v - x_mean);
-        sxx += dt * dt;
+    let line = weighted_line(x.iter().enumerate().map(|(i, &v)| (i as f64, v, 1.0)));
+    match line {
+        Some(l) => x
+            .iter()
+            .enumerate()
+            .map(|(i, v)| v - l.intercept - l.slope * i as f64)
+            .collect(),
+        None => {
+            let mean = x.iter().sum::<f64>() / x.len().max(1) as f64;
+            x.iter().map(|v| v - mean).collect()
+        }
     }
-    let slope = if sxx > 0.0 { sxy / sxx } else { 0.0 };
-    x.iter()
-        .enumerate()
-        .map(|(i, v)| v - x_mean - slope * (i as f64 - t_mean))
-        .collect()
 }
 
 /// The stationarity of `x`, or `None` with under 8 samples.

@@ -11,6 +11,7 @@ use super::ensemble::{RunRecord, Steadiness};
 use super::plan::{Budget, Point, base, point, steady_run};
 use super::plot::{COLORS, Chart, Legend, Panel, Series};
 use super::{Curves, Figure, Reduced};
+use crate::analysis::fit::weighted_line;
 use crate::physics::{Params, theory};
 
 /// The area fractions.
@@ -27,33 +28,17 @@ pub fn scaling_exponent(points: &[(f64, f64, f64)]) -> Option<(f64, f64, f64)> {
     if points.len() < 3 {
         return None;
     }
-    let xy: Vec<(f64, f64, f64)> = points
-        .iter()
-        .map(|&(nu, t, e)| {
-            let x = (nu * theory::contact_value(nu)).ln();
-            (x, t.ln(), (t / e).powi(2))
-        })
-        .collect();
-    let (mut sw, mut sx, mut sy, mut sxx, mut sxy) = (0.0, 0.0, 0.0, 0.0, 0.0);
-    for &(x, y, w) in &xy {
-        sw += w;
-        sx += w * x;
-        sy += w * y;
-        sxx += w * x * x;
-        sxy += w * x * y;
-    }
-    let det = sw * sxx - sx * sx;
-    if det <= 0.0 {
-        return None;
-    }
-    let slope = (sw * sxy - sx * sy) / det;
-    let intercept = (sy - slope * sx) / sw;
-    let chi2: f64 = xy
-        .iter()
-        .map(|&(x, y, w)| w * (y - intercept - slope * x).powi(2))
-        .sum();
-    let dof = (xy.len() - 2) as f64;
-    let err = (sw / det).sqrt() * (chi2 / dof).sqrt().max(1.0);
+    let xy = points.iter().map(|&(nu, t, e)| {
+        let x = (nu * theory::contact_value(nu)).ln();
+        (x, t.ln(), (t / e).powi(2))
+    });
+    let line = weighted_line(xy)?;
+    let dof = (points.len() - 2) as f64;
+    let chi2 = line.residual;
+    let (slope, err) = (
+        line.slope,
+        line.slope_variance.sqrt() * (chi2 / dof).sqrt().max(1.0),
+    );
     Some((slope, err, chi2 / dof))
 }
 
