@@ -15,7 +15,7 @@ use super::Failure;
 use crate::analysis::stationarity::calibration::{self, CalibrationRow, TAU_FRACTIONS};
 use crate::analysis::stationarity::{DRIFT_Z, WINDOW_TAUS};
 use crate::experiment::calibration::elastic_gas;
-use crate::experiment::files::{check_writable, write_atomically};
+use crate::experiment::files::{check_writable, write_atomically, write_json};
 use crate::figures::alpha_method::{self, MethodScore};
 
 /// Flags of `granular-gas calibrate`.
@@ -166,10 +166,7 @@ pub fn calibrate(a: &CalibrateArgs) -> Result<(), Failure> {
         "rows": rows,
         "elastic_gas": elastic,
     });
-    write_atomically(&json_path, |w| {
-        serde_json::to_writer_pretty(&mut *w, &value)?;
-        writeln!(w)
-    })?;
+    write_json(&json_path, &value)?;
     eprintln!("wrote {} and {}", csv.display(), json_path.display());
     if !a.no_alpha {
         alpha_study(a)?;
@@ -254,10 +251,7 @@ fn alpha_study(a: &CalibrateArgs) -> Result<(), Failure> {
         "declared": alpha_method::DECLARED,
         "ranked": scores,
     });
-    write_atomically(&json_path, |w| {
-        serde_json::to_writer_pretty(&mut *w, &value)?;
-        writeln!(w)
-    })?;
+    write_json(&json_path, &value)?;
     eprintln!("wrote {} and {}", csv.display(), json_path.display());
     Ok(())
 }

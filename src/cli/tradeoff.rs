@@ -8,7 +8,7 @@ use std::time::Instant;
 use clap::Args;
 
 use super::Failure;
-use crate::experiment::files::{check_writable, write_atomically};
+use crate::experiment::files::{check_writable, write_atomically, write_json};
 use crate::experiment::run::RunError;
 use crate::experiment::tradeoff::{self, Budget, Row, Scene, SceneResult};
 use crate::figures::tradeoff_chart;
@@ -194,10 +194,7 @@ pub fn tradeoff(a: &TradeoffArgs) -> Result<(), Failure> {
         Ok(())
     })?;
     let json = a.out.join("tradeoff.json");
-    write_atomically(&json, |w| {
-        serde_json::to_writer_pretty(&mut *w, &results)?;
-        writeln!(w)
-    })?;
+    write_json(&json, &results)?;
     let png = a.out.join("tradeoff.png");
     tradeoff_chart::draw(&png, &results).map_err(Failure::Input)?;
     eprintln!(

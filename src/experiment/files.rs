@@ -105,6 +105,15 @@ pub fn write_atomically(
     Ok(())
 }
 
+/// Writes `value` as pretty-printed JSON (with a final newline),
+/// atomically ([`write_atomically`]).
+pub fn write_json(path: &Path, value: &impl serde::Serialize) -> Result<(), FileError> {
+    write_atomically(path, |w| {
+        serde_json::to_writer_pretty(&mut *w, value)?;
+        writeln!(w)
+    })
+}
+
 /// Writes the temperature trace:
 /// `t,T,collisions,T_mf_ode,T_interval,crystal_fraction,E_kin,E_dissipated,E_injected`
 /// (energies in J, cumulative since switch-on).
