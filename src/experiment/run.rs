@@ -122,14 +122,11 @@ pub struct TraceRow {
 }
 
 /// How a run that extends until steady (`Params::t_max`) went: the
-/// length asked for, how often its window was tested at an end, and
-/// whether it stopped at its cap unsteady.
+/// length asked for and whether it stopped at its cap unsteady.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Extension {
     /// `t_end` as asked for, s (the run's `params.t_end` is where it ended).
     pub requested_t_end: f64,
-    /// Tests at an end (each either accepted the window or extended it).
-    pub checks: u32,
     /// Whether the run reached `t_max` with its window still failing the
     /// test.
     pub capped: bool,
@@ -412,7 +409,6 @@ impl<D: Dynamics> RunState<D> {
             velocities: None,
             extension: Extension {
                 requested_t_end: t_end,
-                checks: 0,
                 capped: false,
             },
             last: on,
@@ -561,7 +557,6 @@ impl<D: Dynamics> RunState<D> {
         if !self.params.is_stationary() {
             return false;
         }
-        self.extension.checks += 1;
         let verdict = stationarity(&self.steady);
         if verdict.is_some_and(|v| v.stationary) {
             self.extension.capped = false;
