@@ -102,13 +102,10 @@ pub struct Steadiness {
 impl Steadiness {
     /// The steadiness of `records`.
     pub fn of(records: &[&RunRecord]) -> Self {
+        // the mean of what the runs recorded (NaN where none did)
         let mean = |f: &dyn Fn(&RunRecord) -> Option<f64>| {
             let v: Vec<f64> = records.iter().filter_map(|r| f(r)).collect();
-            if v.is_empty() {
-                f64::NAN
-            } else {
-                v.iter().sum::<f64>() / v.len() as f64
-            }
+            super::distribution::mean_err(&v).0
         };
         Steadiness {
             runs: records.len(),
