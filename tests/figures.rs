@@ -277,3 +277,48 @@ fn the_cluster_lifetime_is_the_decay_time_of_the_label_correlation() {
     let bound: f64 = col(&rows[1], "lifetime_s").parse().unwrap();
     assert!((bound - (timeline::LAGS - 1) as f64 * 0.01).abs() < 1e-9);
 }
+
+/// Every figure, drawn from the records of a smoke ensemble (real runs of
+/// small gases): no data pixel lies where its legend goes, and the legend
+/// is drawn there.
+#[test]
+fn legend_covers_no_data_in_any_figure() {
+    use granular_gas::figures::ensemble;
+    use granular_gas::figures::plan;
+    use granular_gas::figures::plot::{Options, data_pixels, render};
+    use granular_gas::figures::report::reduce_figure;
+    let dir = scratch("legends");
+    let o = figures(&dir, &["--smoke"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let plans: Vec<_> = granular_gas::figures::names()
+        .iter()
+        .map(|n| plan::figure(n, Budget::SMOKE).unwrap())
+        .collect();
+    let units = plan::units(&plans);
+    let mut by_key = std::collections::HashMap::<String, Vec<RunRecord>>::new();
+    for r in ensemble::load_all(&dir, &units).unwrap() {
+        by_key.entry(r.key.clone()).or_default().push(r);
+    }
+    let mut legends = 0;
+    for p in &plans {
+        let (reduced, _) = reduce_figure(p, &by_key).unwrap();
+        let bare = render(&reduced.panels, Options { legends: false }).unwrap();
+        let drawn = render(&reduced.panels, Options::default()).unwrap();
+        for (k, r) in bare.legends.iter().enumerate() {
+            let Some(r) = *r else { continue };
+            legends += 1;
+            assert_eq!(
+                data_pixels(&bare.image, r),
+                0,
+                "{} panel {k}: data under the legend at {r:?}",
+                p.name
+            );
+            assert!(
+                data_pixels(&drawn.image, r) > 100,
+                "{} panel {k}: no legend drawn at {r:?}",
+                p.name
+            );
+        }
+    }
+    assert!(legends >= 15, "only {legends} legends drawn");
+}

@@ -1,7 +1,7 @@
 //! Physics of the engine against independent numbers: conservation laws,
 //! the Maxwellian, hard-disk kinetic theory, the mean-field theory of the
 //! paper (Eqs. 3-4), Haff's law, and a brute-force O(N²) event-driven
-//! reference written here from the collision rule of PHYSICS-NOTES.md.
+//! reference written here from the collision rule of docs/physics.md.
 //!
 //! Run in release mode: `cargo test --release`.
 

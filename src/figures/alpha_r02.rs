@@ -4,9 +4,12 @@
 use super::ensemble::RunRecord;
 use super::fig3::alpha_curves;
 use super::plan::{Budget, Point, base, point, steady_run};
-use super::plot::{COLORS, Chart, Legend, Panel, Series};
+use super::plot::{COLORS, Chart, Marker, Panel, Series};
 use super::{Figure, Reduced};
 use crate::physics::Params;
+
+/// How far right of its δ each of the paper's points is drawn.
+const PAPER_OFFSET: f64 = 0.03;
 
 /// The paper's α at r = 0.2, N = 1089 (text after Fig. 3): `(δ, α, error)`
 /// = 2.10(9), 1.90(9), 1.10(7).
@@ -40,7 +43,19 @@ impl Figure for AlphaR02 {
 
     fn reduce(&self, runs: &[(&Point, Vec<&RunRecord>)]) -> Result<Reduced, String> {
         let (csv, json, mut series) = alpha_curves(self.name(), runs, |p| p.delta);
-        series.push(Series::triples("paper", &PAPER_ALPHA, COLORS[6]));
+        // the paper's points drawn beside ours, not over them
+        let paper: Vec<(f64, f64, f64)> = PAPER_ALPHA
+            .iter()
+            .map(|p| (p.0 + PAPER_OFFSET, p.1, p.2))
+            .collect();
+        series.push(
+            Series::triples(
+                format!("paper (drawn {PAPER_OFFSET} to the right)"),
+                &paper,
+                COLORS[6],
+            )
+            .shape(Marker::Diamond),
+        );
         series.push(Series::dashed(
             "large-velocity theory (3 - 2δ)/2",
             vec![(-0.5, 2.0), (0.5, 1.0)],
@@ -56,7 +71,6 @@ impl Figure for AlphaR02 {
                     y_label: "α",
                     log_x: false,
                     log_y: false,
-                    legend: Legend::Emptiest,
                 },
                 series,
             }],

@@ -11,7 +11,7 @@ use serde_json::json;
 use super::distribution::{RANGE, alpha_by, paper_style, pool};
 use super::ensemble::RunRecord;
 use super::plan::{Budget, Point};
-use super::plot::{COLORS, Chart, Legend, Panel, Series, finite};
+use super::plot::{COLORS, Chart, Marker, Panel, Series, finite};
 use super::{Figure, Reduced, alpha_r02, fig3};
 
 /// The largest `|v_x|/rms` fitted.
@@ -108,7 +108,9 @@ impl Figure for AlphaRange {
             // colour, one legend entry per panel for all (the legends fit
             // the gaps).
             s.push(Series::data(format!("{name}: unweighted"), u, eu, c));
-            s.push(Series::data(format!("{name}: count-weighted"), w, ew, cw));
+            s.push(
+                Series::data(format!("{name}: count-weighted"), w, ew, cw).shape(Marker::Square),
+            );
             s.push(Series::dashed(
                 "",
                 vec![(V_MAX[0], paper.0), (RANGE, paper.0)],
@@ -126,13 +128,12 @@ impl Figure for AlphaRange {
         // The legends sit in the gaps the data leave: below the paper's
         // lines and above N = 11025's points (Fig. 3), above δ = -0.5's
         // unweighted fall (r = 0.2).
-        let chart = |title, legend| Chart {
+        let chart = |title| Chart {
             title,
             x_label: "largest |v_x| / rms fitted",
             y_label: "α",
             log_x: false,
             log_y: false,
-            legend,
         };
         Ok(Reduced {
             csv,
@@ -140,17 +141,11 @@ impl Figure for AlphaRange {
                 "method": "the pooled distributions of fig3 and alpha-r02, fitted over the bins with |v_x|/rms ≤ v_max (and at least 10 counts); bootstrap errors over runs"}),
             panels: vec![
                 Panel {
-                    chart: chart(
-                        "α against the fit's range: Fig. 3's quoted points (δ = 1)",
-                        Legend::At(5.0, 0.99),
-                    ),
+                    chart: chart("α against the fit's range: Fig. 3's quoted points (δ = 1)"),
                     series: fig3_series,
                 },
                 Panel {
-                    chart: chart(
-                        "α against the fit's range: r = 0.2, N = 1089",
-                        Legend::At(5.7, 1.68),
-                    ),
+                    chart: chart("α against the fit's range: r = 0.2, N = 1089"),
                     series: r02_series,
                 },
             ],

@@ -11,7 +11,7 @@ use super::distribution::{Pooled, alpha_by, mean_err, paper_style};
 use super::ensemble::{RunRecord, timelines};
 use super::fig3::PAPER_ALPHA;
 use super::plan::{Budget, Point, base, point, steady_run};
-use super::plot::{COLORS, Chart, Legend, Panel, Series, finite};
+use super::plot::{COLORS, Chart, Marker, Panel, Series, finite};
 use super::{Figure, Reduced};
 use crate::experiment::timeline;
 use crate::physics::Params;
@@ -117,12 +117,10 @@ impl Figure for AlphaWindow {
                 COLORS[6],
             ),
         ];
-        let series_cryst = vec![Series::data(
-            "crystalline fraction (q6 ≥ 0.7)",
-            cryst,
-            e_c,
-            COLORS[2],
-        )];
+        let series_cryst = vec![
+            Series::data("crystalline fraction (q6 ≥ 0.7)", cryst, e_c, COLORS[2])
+                .shape(Marker::Square),
+        ];
         Ok(Reduced {
             csv,
             json: json!({"figure": self.name(), "windows": rows,
@@ -136,7 +134,6 @@ impl Figure for AlphaWindow {
                         y_label: "α",
                         log_x: false,
                         log_y: false,
-                        legend: Legend::UpperRight,
                     },
                     series: series_alpha,
                 },
@@ -147,7 +144,6 @@ impl Figure for AlphaWindow {
                         y_label: "fraction of disks with q6 ≥ 0.7",
                         log_x: false,
                         log_y: false,
-                        legend: Legend::UpperLeft,
                     },
                     series: series_cryst,
                 },

@@ -12,7 +12,7 @@ use serde_json::json;
 use super::distribution::mean_err;
 use super::ensemble::{RunRecord, timelines};
 use super::plan::{Budget, Point, base, point};
-use super::plot::{COLORS, Chart, Legend, Panel, Series};
+use super::plot::{COLORS, Chart, Panel, Series};
 use super::{Figure, Reduced};
 use crate::analysis::correlation::{Decay, decay_time};
 use crate::experiment::report::collision_frequency;
@@ -196,13 +196,12 @@ impl Figure for ClusterLifetime {
                 ));
             }
         }
-        let chart = |title, y_label, legend| Chart {
+        let chart = |title, y_label| Chart {
             title,
             x_label: "lag in collisions per disk (lag × collision frequency)",
             y_label,
             log_x: true,
             log_y: false,
-            legend,
         };
         Ok(Reduced {
             csv,
@@ -216,7 +215,6 @@ impl Figure for ClusterLifetime {
                     chart: chart(
                         "how long a disk stays crystalline (N = 11025)",
                         "C(τ) of the crystalline label",
-                        Legend::UpperLeft,
                     ),
                     series: label_series,
                 },
@@ -224,7 +222,6 @@ impl Figure for ClusterLifetime {
                     chart: chart(
                         "how long the density pattern lasts (N = 11025)",
                         "C(τ) of the density field",
-                        Legend::MiddleRight,
                     ),
                     series: density_series,
                 },

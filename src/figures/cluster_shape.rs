@@ -13,7 +13,7 @@ use super::cluster_lifetime::lifetime_run;
 use super::distribution::mean_err;
 use super::ensemble::{RunRecord, timelines};
 use super::plan::{Budget, Point, point};
-use super::plot::{COLORS, Chart, Legend, Panel, Series, finite};
+use super::plot::{COLORS, Chart, MARKERS, Panel, Series, finite};
 use super::{Figure, Reduced};
 use crate::physics::Params;
 
@@ -185,8 +185,9 @@ impl Figure for ClusterShape {
                 format!("r = {}, t_c = {:e} s", prm.r, prm.t_c)
             };
             let color = COLORS[k % 6];
-            counts_series.push(Series::data(name.clone(), counts, counts_err, color));
-            shape_series.push(Series::data(name, shapes, shapes_err, color));
+            let shape = MARKERS[k % MARKERS.len()];
+            counts_series.push(Series::data(name.clone(), counts, counts_err, color).shape(shape));
+            shape_series.push(Series::data(name, shapes, shapes_err, color).shape(shape));
         }
         let chart = |title, y_label, log_y| Chart {
             title,
@@ -194,7 +195,6 @@ impl Figure for ClusterShape {
             y_label,
             log_x: true,
             log_y,
-            legend: Legend::UpperRight,
         };
         Ok(Reduced {
             csv,

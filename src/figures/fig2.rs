@@ -12,7 +12,7 @@ use serde_json::json;
 use super::distribution::mean_err;
 use super::ensemble::{RunRecord, Steadiness};
 use super::plan::{Budget, Point, base, point, steady_run};
-use super::plot::{COLORS, Chart, Legend, Panel, Series};
+use super::plot::{COLORS, Chart, Fill, MARKERS, Panel, Series, grade_legend};
 use super::{Curves, Figure, Reduced};
 use crate::physics::Params;
 
@@ -82,7 +82,6 @@ impl Figure for Fig2 {
         );
         let mut by_delta = Curves::new();
         let mut points_json = Vec::new();
-        let mut flagged = Vec::new();
         for (p, records) in runs {
             let (n, delta, r) = (p.params.n, p.params.delta, p.params.r);
             let (_, m, e, _) = t_ratios(records);
@@ -109,11 +108,9 @@ impl Figure for Fig2 {
             points_json.push(json!({"n": n, "delta": delta, "r": r,
                 "t_ratio": st.all_steady().then_some(m), "t_ratio_err": st.all_steady().then_some(e),
                 "steadiness": st}));
-            if st.all_steady() {
-                by_delta.push((n, delta.to_bits()), (r, m, e));
-            } else {
-                flagged.push((n, delta, (r, m)));
-            }
+            let grade = Fill::grade(st.stationary_runs, st.runs);
+            let e = if st.all_steady() { e } else { 0.0 };
+            by_delta.push((n, delta.to_bits()), (r, m, e, grade));
         }
         // Panels: (N, δ < 0), the paper's size first.
         let title = |n: usize, negative: bool| match (n, negative) {
@@ -134,34 +131,26 @@ impl Figure for Fig2 {
         for n in &sizes {
             for negative in [false, true] {
                 let mut series = Vec::new();
-                let mut any_ring = false;
-                // each δ its own colour in every panel
+                // each δ its own colour and marker in every panel
                 for (k, &delta) in DELTAS.iter().enumerate() {
                     if (delta < 0.0) != negative {
                         continue;
                     }
                     let c = COLORS[k];
-                    let steady = by_delta
+                    let Some((_, pts)) = by_delta
                         .0
                         .iter()
-                        .find(|((pn, bits), _)| pn == n && *bits == delta.to_bits());
-                    let rings: Vec<(f64, f64)> = flagged
-                        .iter()
-                        .filter(|f| f.0 == *n && f.1 == delta)
-                        .map(|f| f.2)
-                        .collect();
-                    if steady.is_none() && rings.is_empty() {
+                        .find(|((pn, bits), _)| pn == n && *bits == delta.to_bits())
+                    else {
                         continue;
-                    }
-                    let label = format!("δ = {delta}");
-                    match steady {
-                        Some((_, pts)) => series.push(Series::triples(label, pts, c)),
-                        None => series.push(Series::markers(label, Vec::new(), c)),
-                    }
-                    if !rings.is_empty() {
-                        any_ring = true;
-                        series.push(Series::rings("", rings, c));
-                    }
+                    };
+                    let triples: Vec<(f64, f64, f64)> =
+                        pts.iter().map(|p| (p.0, p.1, p.2)).collect();
+                    series.push(
+                        Series::triples(format!("δ = {delta}"), &triples, c)
+                            .shape(MARKERS[k])
+                            .graded(pts.iter().map(|p| p.3).collect()),
+                    );
                     let closure = maxwellian_closure(delta);
                     if (closure - 1.0).abs() > 1e-9 {
                         // one legend entry below for all the closure lines
@@ -171,23 +160,18 @@ impl Figure for Fig2 {
                 if series.is_empty() {
                     continue;
                 }
-                if any_ring {
-                    series.push(Series::rings(
-                        "ringed: not steady (no value)",
-                        Vec::new(),
-                        COLORS[6],
-                    ));
-                }
                 series.push(Series::line(
                     "mean field (Eq. 4)",
                     vec![(0.3, 1.0), (1.0, 1.0)],
                     COLORS[6],
                 ));
                 series.push(Series::dashed(
-                    "dashed: its Maxwellian closure",
+                    "its Maxwellian closure (δ's colour)",
                     Vec::new(),
                     COLORS[6],
                 ));
+                let grades = grade_legend(&series, "runs");
+                series.extend(grades);
                 panels.push(Panel {
                     chart: Chart {
                         title: title(*n, negative),
@@ -195,7 +179,6 @@ impl Figure for Fig2 {
                         y_label: "T_eq / T_mf",
                         log_x: false,
                         log_y: false,
-                        legend: Legend::Emptiest,
                     },
                     series,
                 });

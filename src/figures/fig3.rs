@@ -12,8 +12,9 @@ use super::alpha_method::DECLARED;
 use super::distribution::{BINS, BOOTSTRAP, RANGE, alpha, paper_style};
 use super::ensemble::{RunRecord, Steadiness};
 use super::plan::{Budget, Point, base, point, steady_run};
-use super::plot::{COLORS, Chart, Legend, Panel, Series};
+use super::plot::{COLORS, Chart, Fill, Marker, Panel, Series, grade_legend};
 use super::{Curves, Figure, Reduced};
+use crate::analysis::fit::ALPHA_SEARCH;
 use crate::physics::Params;
 
 /// The paper's α at δ = 1 (text of Fig. 3): `(r, α, error)`, 1.05(9) at
@@ -48,11 +49,15 @@ impl Figure for Fig3 {
 
     fn reduce(&self, runs: &[(&Point, Vec<&RunRecord>)]) -> Result<Reduced, String> {
         let (csv, json, mut series) = alpha_curves(self.name(), runs, |p| p.r);
-        series.push(Series::triples(
-            "paper (N = 1089 at 0.9, 11025 at 0.95)",
-            &PAPER_ALPHA,
-            COLORS[6],
-        ));
+        series.push(
+            Series::triples("paper, N = 1089", &PAPER_ALPHA[..1], COLORS[6])
+                .shape(Marker::Triangle),
+        );
+        series.push(
+            Series::triples("paper, N = 11025", &PAPER_ALPHA[1..], COLORS[6])
+                .shape(Marker::Square)
+                .filled(Fill::Open),
+        );
         series.push(Series::dashed(
             "Gaussian α = 2",
             vec![(0.3, 2.0), (1.0, 2.0)],
@@ -64,7 +69,6 @@ impl Figure for Fig3 {
             panels: vec![Panel {
                 chart: Chart {
                     title: "α of f(v_x) against r (δ = 1)",
-                    legend: Legend::Emptiest,
                     x_label: "restitution r",
                     y_label: "α",
                     log_x: false,
@@ -73,6 +77,23 @@ impl Figure for Fig3 {
                 series,
             }],
         })
+    }
+}
+
+/// Whether a fitted α lies at an end of the fit's search range (no
+/// minimum found inside it).
+pub(super) fn at_search_bound(alpha: f64) -> bool {
+    let (lo, hi) = ALPHA_SEARCH;
+    (alpha - lo).abs() < 1e-6 * lo || (alpha - hi).abs() < 1e-6 * hi
+}
+
+/// The paper's marker for a gas of `n` disks: triangles at N = 1089,
+/// squares at N = 11025 (and above).
+pub(super) fn paper_marker(n: usize) -> Marker {
+    if n >= 11025 {
+        Marker::Square
+    } else {
+        Marker::Triangle
     }
 }
 
@@ -89,7 +110,7 @@ pub(super) fn alpha_curves(
     );
     let mut pts_json = Vec::new();
     let mut by_n = Curves::new();
-    let mut unsteady = Vec::new();
+    let mut at_bound = Curves::new();
     for (k, (p, records)) in runs.iter().enumerate() {
         let Some(a) = alpha(records, 1000 + k as u64) else {
             continue;
@@ -124,21 +145,34 @@ pub(super) fn alpha_curves(
             "fit": a.fit, "kurtosis": a.kurtosis, "steadiness": st,
             "prediction_large_velocity": (3.0 - 2.0 * prm.delta) / 2.0,
         }));
-        by_n.push(prm.n, (x(prm), a.alpha.0, a.alpha.1));
-        if !st.all_steady() {
-            unsteady.push((x(prm), a.alpha.0));
+        // a fit that ends at the edge of its search range found no α: not
+        // drawn, said in the legend (the CSV keeps the edge value)
+        if at_search_bound(a.alpha.0) {
+            at_bound.push(prm.n, x(prm));
+            continue;
         }
+        // an error bar only where every run passed its test
+        let e = if st.all_steady() { a.alpha.1 } else { 0.0 };
+        let grade = Fill::grade(st.stationary_runs, st.runs);
+        by_n.push(prm.n, (x(prm), a.alpha.0, e, grade));
     }
     let mut series = Vec::new();
     for (k, (n, pts)) in by_n.0.iter().enumerate() {
-        series.push(Series::triples(format!("N = {n}"), pts, COLORS[k]));
+        let triples: Vec<(f64, f64, f64)> = pts.iter().map(|p| (p.0, p.1, p.2)).collect();
+        series.push(
+            Series::triples(format!("N = {n}"), &triples, COLORS[k])
+                .shape(paper_marker(*n))
+                .graded(pts.iter().map(|p| p.3).collect()),
+        );
     }
-    if !unsteady.is_empty() {
-        series.push(Series::rings(
-            "ringed: not every run steady (see stationary_runs)",
-            unsteady,
-            COLORS[6],
-        ));
+    let grades = grade_legend(&series, "runs");
+    series.extend(grades);
+    for (n, xs) in &at_bound.0 {
+        let xs: Vec<String> = xs.iter().map(|x| x.to_string()).collect();
+        series.push(Series::note(format!(
+            "N = {n} at {}: fit at a bound of α's search range, not drawn",
+            xs.join(", ")
+        )));
     }
     (
         csv,

@@ -10,7 +10,7 @@ use serde_json::json;
 use super::distribution::{alpha, paper_style, pool};
 use super::ensemble::RunRecord;
 use super::plan::{Budget, Point, base, point, steady_run};
-use super::plot::{COLORS, Chart, Legend, Panel, Series};
+use super::plot::{COLORS, Chart, Panel, Series};
 use super::{Figure, Reduced};
 use crate::physics::Params;
 
@@ -86,7 +86,6 @@ impl Figure for Fig3Inset {
                     y_label: "f",
                     log_x: false,
                     log_y: true,
-                    legend: Legend::UpperRight,
                 },
                 series,
             }],

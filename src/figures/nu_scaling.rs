@@ -9,7 +9,7 @@ use serde_json::json;
 use super::distribution::mean_err;
 use super::ensemble::{RunRecord, Steadiness};
 use super::plan::{Budget, Point, base, point, steady_run};
-use super::plot::{COLORS, Chart, Legend, Panel, Series};
+use super::plot::{COLORS, Chart, Fill, MARKERS, Marker, Panel, Series, Stroke, grade_legend};
 use super::{Curves, Figure, Reduced};
 use crate::analysis::fit::weighted_line;
 use crate::physics::{Params, theory};
@@ -86,7 +86,10 @@ impl Figure for NuScaling {
                 t.len(),
                 st.stationary_runs
             );
-            by_delta.push(delta.to_bits(), (nu, m, e, t_mf));
+            by_delta.push(
+                delta.to_bits(),
+                (nu, m, e, t_mf, Fill::grade(st.stationary_runs, st.runs)),
+            );
             if st.all_steady() && e.is_finite() && e > 0.0 {
                 steady_by_delta.push(delta.to_bits(), (nu, m, e));
             }
@@ -106,41 +109,82 @@ impl Figure for NuScaling {
                 )
             })
             .collect();
-        let mut series = Vec::new();
+        // (a) the deviation from the mean field, T_eq / T_mf, on a linear
+        // axis; (b) the fitted exponents against the mean field's
+        let mut ratios = Vec::new();
         for (k, (bits, pts)) in by_delta.0.iter().enumerate() {
             let delta = f64::from_bits(*bits);
-            let c = COLORS[k];
-            series.push(Series::data(
-                format!("δ = {delta}: T_eq"),
-                pts.iter().map(|p| (p.0, p.1)).collect(),
-                pts.iter()
-                    .map(|p| if p.2.is_finite() { p.2 } else { 0.0 })
-                    .collect(),
-                c,
-            ));
-            series.push(Series::dashed(
-                format!("δ = {delta}: T_mf ∝ [ν g(ν)]^(-2/(3-2δ))"),
-                pts.iter().map(|p| (p.0, p.3)).collect(),
-                c,
-            ));
+            let grades: Vec<Fill> = pts.iter().map(|p| p.4).collect();
+            let triples: Vec<(f64, f64, f64)> = pts
+                .iter()
+                .map(|p| {
+                    (
+                        p.0,
+                        p.1 / p.3,
+                        if p.4 == Fill::Full { p.2 / p.3 } else { 0.0 },
+                    )
+                })
+                .collect();
+            ratios.push(
+                Series::triples(format!("δ = {delta}"), &triples, COLORS[k])
+                    .shape(MARKERS[k])
+                    .graded(grades)
+                    .stroke(Stroke::Dotted),
+            );
         }
+        let nus = (AREA_FRACTIONS[0], AREA_FRACTIONS[AREA_FRACTIONS.len() - 1]);
+        ratios.push(Series::line(
+            "mean field, Eq. 4 (T_eq = T_mf)",
+            vec![(nus.0, 1.0), (nus.1, 1.0)],
+            COLORS[6],
+        ));
+        let grades = grade_legend(&ratios, "runs");
+        ratios.extend(grades);
+        let mut fitted = Vec::new();
+        let mut expected = Vec::new();
+        for e in &exponents {
+            let delta = e["delta"].as_f64().unwrap_or(f64::NAN);
+            fitted.push((
+                delta,
+                e["exponent"].as_f64().unwrap_or(f64::NAN),
+                e["exponent_err"].as_f64().unwrap_or(f64::NAN),
+            ));
+            expected.push((delta, -2.0 / (3.0 - 2.0 * delta)));
+        }
+        let exponent_series = vec![
+            Series::triples("fitted x of T_eq ∝ [ν g(ν)]^x", &fitted, COLORS[0]),
+            Series::markers("mean field x = -2/(3 - 2δ)", expected, COLORS[6])
+                .shape(Marker::Diamond)
+                .filled(Fill::Open),
+        ];
         Ok(Reduced {
             csv,
             json: json!({"figure": self.name(), "csv": format!("{}.csv", self.name()),
                 "exponents": exponents,
                 "exponent_fit": "weighted least squares of ln T_eq against ln[ν g(ν)] over the points \
                     whose runs all passed their stationarity test; the error scaled by sqrt(χ²/dof) where that exceeds 1"}),
-            panels: vec![Panel {
-                chart: Chart {
-                    title: "T_eq against area fraction (r = 0.9, N = 1089)",
-                    x_label: "ν",
-                    y_label: "T_eq",
-                    log_x: false,
-                    log_y: true,
-                    legend: Legend::UpperRight,
+            panels: vec![
+                Panel {
+                    chart: Chart {
+                        title: "(a) T_eq / T_mf against area fraction (r = 0.9, N = 1089)",
+                        x_label: "area fraction ν",
+                        y_label: "T_eq / T_mf",
+                        log_x: false,
+                        log_y: false,
+                    },
+                    series: ratios,
                 },
-                series,
-            }],
+                Panel {
+                    chart: Chart {
+                        title: "(b) the exponent of T_eq ∝ [ν g(ν)]^x",
+                        x_label: "driving exponent δ",
+                        y_label: "x",
+                        log_x: false,
+                        log_y: false,
+                    },
+                    series: exponent_series,
+                },
+            ],
         })
     }
 }

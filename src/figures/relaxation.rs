@@ -8,7 +8,7 @@ use serde_json::json;
 
 use super::ensemble::RunRecord;
 use super::plan::{Budget, Point, base, point};
-use super::plot::{COLORS, Chart, Legend, Panel, Series};
+use super::plot::{COLORS, Chart, Panel, Series, finite};
 use super::{Figure, Reduced};
 use crate::physics::Params;
 
@@ -50,6 +50,9 @@ impl Figure for Relaxation {
         let mut csv = String::from("r,t,T_over_Tmf_mean,T_over_Tmf_err,mean_field\n");
         let mut rates = Vec::new();
         let mut series = Vec::new();
+        let mut fitted = Vec::new();
+        let mut eq3 = Vec::new();
+        let mut mean_field_rate = f64::NAN;
         for (k, (p, recs)) in runs.iter().enumerate() {
             let mf = p.params.mean_field();
             let t_mf = mf
@@ -92,30 +95,57 @@ impl Figure for Relaxation {
                 pts,
                 c,
             ));
-            series.push(Series::dashed(
-                format!("Eq. 3, r = {}", p.params.r),
-                times
+            fitted.push((p.params.r, rate, finite(rate_err)));
+            mean_field_rate = mf.relaxation_rate().unwrap_or(f64::NAN);
+            // Eq. 3 in units of T_mf is one curve for every r at δ = 1:
+            // drawn once
+            if eq3.is_empty() {
+                eq3 = times
                     .iter()
                     .zip(&ode)
                     .map(|(&t, &o)| (t, o / t_mf))
-                    .collect(),
-                c,
-            ));
+                    .collect();
+            }
         }
+        series.push(Series::dashed(
+            "Eq. 3 (one curve for every r at δ = 1)",
+            eq3,
+            COLORS[6],
+        ));
+        let rs = (RESTITUTIONS[0], RESTITUTIONS[RESTITUTIONS.len() - 1]);
+        let rate_series = vec![
+            Series::triples("fitted rate, bootstrap error over runs", &fitted, COLORS[0]),
+            Series::line(
+                "mean field: H_dr / 2 (Eq. 3 linearised)",
+                vec![(rs.0, mean_field_rate), (rs.1, mean_field_rate)],
+                COLORS[6],
+            ),
+        ];
         Ok(Reduced {
             csv,
             json: json!({"figure": self.name(), "rates": rates, "mean_field": "rate (3/2 - δ) G_r A sqrt(T_mf) = H_dr/2 at δ = 1, for every r"}),
-            panels: vec![Panel {
-                chart: Chart {
-                    title: "Relaxation of T(t) from 4 T_mf at δ = 1",
-                    x_label: "t (s)",
-                    y_label: "T / T_mf",
-                    log_x: false,
-                    log_y: true,
-                    legend: Legend::UpperRight,
+            panels: vec![
+                Panel {
+                    chart: Chart {
+                        title: "(a) relaxation of T(t) from 4 T_mf at δ = 1 (N = 1089)",
+                        x_label: "t (s)",
+                        y_label: "T / T_mf",
+                        log_x: false,
+                        log_y: true,
+                    },
+                    series,
                 },
-                series,
-            }],
+                Panel {
+                    chart: Chart {
+                        title: "(b) fitted relaxation rate against r",
+                        x_label: "restitution r",
+                        y_label: "rate λ (1/s)",
+                        log_x: false,
+                        log_y: false,
+                    },
+                    series: rate_series,
+                },
+            ],
         })
     }
 }

@@ -7,6 +7,7 @@ use std::path::Path;
 
 use serde_json::json;
 
+use super::Reduced;
 use super::ensemble::RunRecord;
 use super::plan::FigurePlan;
 use super::plot::draw;
@@ -16,13 +17,12 @@ fn write_text(path: &Path, text: &str) -> Result<(), String> {
     files::write_atomically(path, |w| w.write_all(text.as_bytes())).map_err(|e| e.to_string())
 }
 
-/// Writes `DIR/NAME.{csv,json,png}` for `plan` from `records` (by key), and
-/// returns the JSON.
-pub fn write_figure(
-    dir: &Path,
+/// The figure of `plan` reduced from `records` (by key): its table, JSON
+/// and panels.
+pub fn reduce_figure(
     plan: &FigurePlan,
     records: &HashMap<String, Vec<RunRecord>>,
-) -> Result<serde_json::Value, String> {
+) -> Result<(Reduced, usize), String> {
     let figure = super::find(plan.name).ok_or_else(|| format!("unknown figure {}", plan.name))?;
     let runs: Vec<_> = plan
         .points
@@ -35,11 +35,22 @@ pub fn write_figure(
             (p, recs)
         })
         .collect();
-    let reduced = figure.reduce(&runs)?;
+    let total = runs.iter().map(|(_, r)| r.len()).sum::<usize>();
+    Ok((figure.reduce(&runs)?, total))
+}
+
+/// Writes `DIR/NAME.{csv,json,png}` for `plan` from `records` (by key), and
+/// returns the JSON.
+pub fn write_figure(
+    dir: &Path,
+    plan: &FigurePlan,
+    records: &HashMap<String, Vec<RunRecord>>,
+) -> Result<serde_json::Value, String> {
+    let (reduced, total) = reduce_figure(plan, records)?;
     let name = plan.name;
     write_text(&dir.join(format!("{name}.csv")), &reduced.csv)?;
     let mut json = reduced.json;
-    json["runs_total"] = runs.iter().map(|(_, r)| r.len()).sum::<usize>().into();
+    json["runs_total"] = total.into();
     json["parameters"] = plan
         .points
         .iter()

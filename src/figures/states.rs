@@ -13,7 +13,7 @@ use super::distribution::mean_err;
 use super::ensemble::{RunRecord, timelines};
 use super::fig2::t_ratios;
 use super::plan::{Budget, Point, base, point};
-use super::plot::{COLORS, Chart, Legend, Panel, Series};
+use super::plot::{COLORS, Chart, Panel, STROKES, Series};
 use super::{Figure, Reduced};
 use crate::physics::Params;
 
@@ -101,35 +101,33 @@ impl Figure for States {
                 "runs": records.len(), "t_ratio": t, "t_ratio_err": te,
                 "crystalline_end": c, "crystalline_end_err": ce,
                 "density_fluctuation_end": d, "density_fluctuation_end_err": de, "not_stationary": drifting}));
-            // Run-averaged curves against t / t_end.
+            // Run-averaged curves against the time since switch-on (log
+            // axis: the runs last 2-100 s), from the first instant.
+            let dt = tl[0].dt;
             let curve = |get: fn(&crate::experiment::timeline::TimelineRecord) -> &Vec<f64>| {
                 let len = tl.iter().map(|t| get(t).len()).min().unwrap_or(0);
-                (0..len)
+                (1..len)
                     .map(|j| {
                         let m = tl.iter().map(|t| get(t)[j]).sum::<f64>() / tl.len() as f64;
-                        (j as f64 / (len - 1).max(1) as f64, m)
+                        (j as f64 * dt, m)
                     })
                     .collect::<Vec<_>>()
             };
-            let color = COLORS[k % 6];
-            cryst.push(Series::line(
-                p.label.clone(),
-                curve(|t| &t.crystalline),
-                color,
-            ));
-            dens.push(Series::line(
-                p.label.clone(),
-                curve(|t| &t.density_fluctuation),
-                color,
-            ));
+            let (color, stroke) = (COLORS[k % 6], STROKES[k % STROKES.len()]);
+            cryst.push(
+                Series::line(p.label.clone(), curve(|t| &t.crystalline), color).stroke(stroke),
+            );
+            dens.push(
+                Series::line(p.label.clone(), curve(|t| &t.density_fluctuation), color)
+                    .stroke(stroke),
+            );
         }
         let chart = |title, y_label, log_y| Chart {
             title,
-            x_label: "t / t_end (t_end: 20 s, 100 s, 2 s, 5 s)",
+            x_label: "time since the driving started, t (s)",
             y_label,
-            log_x: false,
+            log_x: true,
             log_y,
-            legend: Legend::UpperLeft,
         };
         Ok(Reduced {
             csv,

@@ -10,7 +10,7 @@ use std::path::Path;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use super::plot::{COLORS, register_font, write_png};
+use super::plot::{COLORS, Ticks, register_font, write_png};
 use crate::experiment::tradeoff::{Row, SceneResult, pareto_front};
 
 /// The groups of points, with their colours and legend names.
@@ -119,6 +119,8 @@ fn draw_panel(
     let (x0, x1) = decades(min(&xs), max(&xs));
     let (y0, y1) = decades(min(&ys).max(1e-6), max(&ys));
     let (x_label, y_label) = panel.labels();
+    let x_ticks = Ticks::new((x0.log10(), x1.log10()), true);
+    let y_ticks = Ticks::new((y0.log10(), y1.log10()), true);
     let mut c = ChartBuilder::on(area)
         .caption(s.scene.title(), ("sans-serif", 20))
         .margin(12)
@@ -131,8 +133,8 @@ fn draw_panel(
         .y_desc(y_label)
         .label_style(("sans-serif", 14))
         .axis_desc_style(("sans-serif", 15))
-        .x_label_formatter(&|v| format!("{v:.0e}"))
-        .y_label_formatter(&|v| format!("{v:.0e}"))
+        .x_label_formatter(&|v| x_ticks.label(v.log10()))
+        .y_label_formatter(&|v| y_ticks.label(v.log10()))
         .draw()
         .map_err(err)?;
     if theory.is_finite() && theory > 0.0 {
@@ -183,16 +185,48 @@ fn draw_panel(
                 .map_err(err)?;
         }
     }
-    // Name the points on the front.
+    // Name the points on the front, each label where it covers no marker
+    // and no other label (pixel boxes; the nearest free offset).
+    let font = ("sans-serif", 12).into_font().color(&BLACK);
+    let marker_px: Vec<(i32, i32)> = pts.iter().map(|p| c.backend_coord(&(p.0, p.1))).collect();
+    let mut taken: Vec<(i32, i32, i32, i32)> = marker_px
+        .iter()
+        .map(|&(x, y)| (x - 7, y - 7, x + 7, y + 7))
+        .collect();
+    let (bx, by) = area.get_base_pixel();
     for p in &front {
-        let r = &s.rows[p.2];
-        let text = short_setting(r);
-        c.draw_series(std::iter::once(Text::new(
-            text,
-            (p.0 * 1.15, p.1 * 1.12),
-            ("sans-serif", 12).into_font().color(&BLACK),
-        )))
-        .map_err(err)?;
+        let text = short_setting(&s.rows[p.2]);
+        let (tw, th) = area
+            .estimate_text_size(&text, &font)
+            .map_or((7 * text.len() as i32, 12), |d| (d.0 as i32, d.1 as i32));
+        let (px, py) = c.backend_coord(&(p.0, p.1));
+        let plot = c.plotting_area();
+        let (ax, ay) = plot.get_base_pixel();
+        let (aw, ah) = plot.dim_in_pixel();
+        let fits = |b: (i32, i32, i32, i32)| {
+            b.0 >= ax && b.1 >= ay && b.2 <= ax + aw as i32 && b.3 <= ay + ah as i32
+        };
+        let overlaps = |a: (i32, i32, i32, i32), b: &(i32, i32, i32, i32)| {
+            a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3
+        };
+        let offsets = (1..=4).flat_map(|k| {
+            let d = 8 * k;
+            [
+                (d, -th - d / 2),
+                (d, d / 2),
+                (-tw - d, -th - d / 2),
+                (-tw - d, d / 2),
+                (-tw / 2, -th - d),
+                (-tw / 2, d),
+            ]
+        });
+        let placed = offsets
+            .map(|(dx, dy)| (px + dx, py + dy, px + dx + tw, py + dy + th))
+            .find(|b| fits(*b) && !taken.iter().any(|t| overlaps(*b, t)));
+        let Some(b) = placed else { continue };
+        taken.push(b);
+        area.draw(&Text::new(text, (b.0 - bx, b.1 - by), font.clone()))
+            .map_err(err)?;
     }
     Ok(())
 }

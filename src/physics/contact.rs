@@ -62,7 +62,7 @@ pub struct Collision {
 ///
 /// `dr = r_i - r_j`, `dv = v_i - v_j`. With `n = dr/|dr|` and
 /// `v_n = dv·n`, disk i's momentum changes by `-(m/2)(1 + e) v_n n` and disk
-/// j's by the opposite (PHYSICS-NOTES.md); the kinetic energy drops by
+/// j's by the opposite (docs/physics.md); the kinetic energy drops by
 /// `(m/4)(1 - e²) v_n²`. Disks that are not approaching (`v_n ≥ 0`, a
 /// grazing contact after round-off) exchange no momentum.
 #[inline]

@@ -2,7 +2,7 @@
 //! `v' = v + ξ |v|^δ v_r^{1-δ}` with `ξ = (ξ_x, ξ_y)` independent zero-mean
 //! Gaussians.
 //!
-//! Conventions (PHYSICS-NOTES.md, derivation at [`Params::kick_std`]):
+//! Conventions (docs/physics.md, derivation at [`Params::kick_std`]):
 //! - the per-component standard deviation of ξ is
 //!   `s = sqrt(T_dr / (2^δ (1 - 1/N)))`, `T_dr = H_dr / f_dr`, so that the
 //!   mean-field heating is exactly `H_dr T^δ` (Eq. 2) under the paper's closure;

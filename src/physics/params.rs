@@ -456,7 +456,7 @@ impl Params {
 
     /// Per-component standard deviation s of the kick noise ξ of Eq. (1).
     ///
-    /// Derivation (see PHYSICS-NOTES.md): a kick `Δv_i = ξ_i w_i` with
+    /// Derivation (docs/physics.md): a kick `Δv_i = ξ_i w_i` with
     /// `w_i = |v_i|^δ v_r^{1-δ}`, from which the mean kick `(1/N) Σ_j ξ_j w_j`
     /// is removed to keep the total momentum zero, raises the kinetic energy
     /// on average by `m s² (1 - 1/N) Σ_i w_i²` (the cross term `v_i · Δv_i`

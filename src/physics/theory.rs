@@ -187,7 +187,7 @@ mod tests {
 
     #[test]
     fn paper_check_values() {
-        // PHYSICS-NOTES.md: G_r = 2999 s^-1 (g = 1.9542), T_mf = 0.0367 at
+        // docs/physics.md: G_r = 2999 s^-1 (g = 1.9542), T_mf = 0.0367 at
         // delta = 0, r = 0.9; the paper rounds to 3.1e3, 0.0358, 2.9e2.
         let mf = paper(0.9, 0.0);
         assert!((contact_value(0.34) - 1.9542).abs() < 1e-4);
