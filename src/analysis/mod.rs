@@ -3,6 +3,7 @@
 //! the local structure of point configurations, their clusters, time
 //! autocorrelations and the integrated autocorrelation time of a series.
 
+pub mod alpha_method;
 pub mod autocorrelation_time;
 pub mod blocking;
 pub mod clusters;

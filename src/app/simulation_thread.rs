@@ -11,7 +11,8 @@ use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use super::mailbox::Mailbox;
-use crate::analysis::fit::{StretchedExponential, Weighting, fit_stretched_exponential};
+use crate::analysis::alpha_method::DECLARED;
+use crate::analysis::fit::StretchedExponential;
 use crate::analysis::histogram::Histogram;
 use crate::analysis::stationarity::{Stationarity, stationarity};
 use crate::analysis::structure::{HexaticOrder, crystalline_fraction};
@@ -71,7 +72,7 @@ pub struct VelocityDistribution {
     pub counts: Vec<u64>,
     /// Samples in it.
     pub samples: u64,
-    /// Unweighted fit of ln f (the tails have their say).
+    /// Fit of ln f by the declared method (`analysis::alpha_method`).
     pub fit: Option<StretchedExponential>,
 }
 
@@ -150,7 +151,7 @@ impl EngineSettings {
 /// Most points of the temperature history kept (older ones thinned).
 pub const HISTORY: usize = 4000;
 /// Bins of the velocity distribution over ±[`DISTRIBUTION_RANGE`].
-pub const DISTRIBUTION_BINS: usize = 120;
+pub const DISTRIBUTION_BINS: usize = 160;
 /// Half-width of the distribution, in units of the rms velocity component.
 pub const DISTRIBUTION_RANGE: f64 = 8.0;
 
@@ -548,8 +549,9 @@ impl Worker {
             .collect();
         let density = h.density();
         let counts = h.counts().to_vec();
-        let fit =
-            fit_stretched_exponential(&centers, &density, &counts, 0.0, 5, Weighting::Unweighted);
+        // the declared method, as every α of the figures
+        let as_f64: Vec<f64> = counts.iter().map(|&c| c as f64).collect();
+        let fit = DECLARED.fit_layout(&centers, &as_f64);
         Some(VelocityDistribution {
             centers,
             density,

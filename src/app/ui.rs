@@ -4,7 +4,7 @@
 //! touches the engine.
 
 use egui::{Color32, RichText};
-use egui_plot::{HLine, Legend, Line, Plot, PlotPoints, Points};
+use egui_plot::{HLine, Line, Plot, PlotPoints, Points};
 
 use super::simulation_thread::{Command, Snapshot, Status};
 use crate::physics::live::{LIVE, LiveField};
@@ -58,22 +58,90 @@ impl SideControls {
         }
     }
 
-    /// How the side is named on screen: its preset, or its δ and r.
+    /// How the side is named on screen: its preset, or its δ, r and H_dr.
     pub fn label(&self) -> String {
         let p = &self.params;
         match &self.preset {
             Some(name) => format!("{name} · δ = {} · r = {}", p.delta, p.r),
-            None => format!("δ = {} · r = {}", p.delta, p.r),
+            None => format!(
+                "δ = {} · r = {} · H_dr = {} /s",
+                p.delta,
+                p.r,
+                three_digits(p.h_dr)
+            ),
         }
     }
 }
 
 /// The paper's contrast to `p`: the same gas driven homogeneously (δ = 0),
-/// or multiplicatively (δ = 1) when `p` is driven homogeneously already.
+/// or multiplicatively (δ = 1) when `p` is driven homogeneously already,
+/// with the driving rate H_dr that gives it the same mean-field
+/// temperature (Eq. 4), so both sides make about as many collisions per
+/// simulated second and cost the same to run.
+///
+/// Eq. (4), `T_mf = (H_dr / (G_r A))^(2/(3-2δ))`, at `H_dr = 1` gives
+/// `G_r A = T₁^(-(3-2δ)/2)`; the rate for the target `T` is then
+/// `(T / T₁)^((3-2δ)/2)` 1/s. Without a steady state on either side (r = 1,
+/// δ ≥ 3/2) H_dr stays.
 pub fn contrast(p: &Params) -> Params {
     let mut q = p.clone();
     q.delta = if p.delta != 0.0 { 0.0 } else { 1.0 };
+    let target = p.mean_field().steady_temperature();
+    let unit = Params {
+        h_dr: 1.0,
+        ..q.clone()
+    }
+    .mean_field()
+    .steady_temperature();
+    if let (Some(t), Some(t1)) = (target, unit) {
+        let h = (t / t1).powf((3.0 - 2.0 * q.delta) / 2.0);
+        if h.is_finite() && h > 0.0 {
+            q.h_dr = h;
+        }
+    }
     q
+}
+
+/// The single view's theory line (Eq. 3, the fit).
+const ORANGE: Color32 = Color32::from_rgb(220, 120, 0);
+/// The single view's T_mf line.
+const RED: Color32 = Color32::from_rgb(200, 30, 30);
+
+/// The colour of the plots' reference lines (the Gaussian, T_mf beside
+/// each other).
+const GREY: Color32 = Color32::from_rgb(150, 150, 150);
+
+/// A plot's key: a row of `(glyph, colour, text)` entries, each glyph in
+/// its series' colour.
+fn key(ui: &mut egui::Ui, entries: &[(&str, Color32, String)]) {
+    ui.horizontal_wrapped(|ui| {
+        ui.spacing_mut().item_spacing.x = 4.0;
+        for (glyph, color, text) in entries {
+            ui.label(RichText::new(*glyph).color(*color).strong());
+            ui.label(RichText::new(text.as_str()).small());
+            ui.add_space(6.0);
+        }
+    });
+}
+
+/// The label of a log10 axis mark at `v`: `1e{v}` at a decade, none
+/// between (every label in the same notation).
+fn log_label(v: f64) -> String {
+    if (v - v.round()).abs() < 1e-6 {
+        format!("1e{}", v.round())
+    } else {
+        String::new()
+    }
+}
+
+/// `v` to three significant digits, plain from 0.01 up, `m e±n` below.
+pub fn three_digits(v: f64) -> String {
+    if v == 0.0 || v.abs() >= 0.01 {
+        let s = format!("{v:.3}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        format!("{v:.2e}")
+    }
 }
 
 /// The names of the sides, left to right.
@@ -132,6 +200,9 @@ pub struct Controls {
     pub show_clusters: bool,
     /// Index into the time windows of the time plots.
     pub plot_window: usize,
+    /// The temperature plot on a log10 axis (a cooling gas falls by
+    /// decades).
+    pub log_temperature: bool,
     /// Whether the gas view is being recorded (set by the window).
     pub recording: bool,
     /// Window requests this frame.
@@ -156,6 +227,7 @@ impl Controls {
             outbox: Vec::new(),
             show_clusters: true,
             plot_window: 1,
+            log_temperature: false,
             recording: false,
             requests: WindowRequests::default(),
             message: None,
@@ -554,6 +626,8 @@ impl Controls {
                 })
                 .response
                 .on_hover_text("How much simulated time the time plots show");
+            ui.checkbox(&mut self.log_temperature, "log T")
+                .on_hover_text("Temperature on a logarithmic axis: a cooling gas falls by decades, and Haff's law bends into a straight line at late times");
             if ui
                 .checkbox(&mut self.show_clusters, "clusters")
                 .on_hover_text("Plot the crystalline fraction (the share of disks with local hexatic order q6 ≥ 0.7) against time; measured only while shown")
@@ -575,7 +649,7 @@ impl Controls {
             }
         };
         let plots = if self.show_clusters { 3.0 } else { 2.0 };
-        let height = ((ui.available_height() - 28.0 * plots) / plots - 8.0).max(100.0);
+        let height = ((ui.available_height() - 48.0 * plots) / plots - 8.0).max(100.0);
         // About one point per pixel column (the smallest and the largest
         // of each): a line of thousands of points costs the software
         // rasteriser more than the rest of the window.
@@ -590,17 +664,14 @@ impl Controls {
             let start = from.map_or(0, |t0| points.partition_point(|p| p[0] < t0));
             decimate(&points[start..], columns)
         };
-        let legend = || {
-            Legend::default()
-                .background_alpha(0.55)
-                .position(egui_plot::Corner::LeftTop)
-        };
-        fn x_bounds<'a>(plot: Plot<'a>, from: Option<f64>, now: f64) -> Plot<'a> {
+        // the time axis's width in pixels, less the y axis's labels
+        let axis_pixels = (columns as f32 - 60.0).max(40.0);
+        let x_bounds = |plot: Plot<'static>, from: Option<f64>, now: f64| -> Plot<'static> {
             plot.include_x(from.map_or(0.0, |t0| t0.max(0.0)))
                 .include_x(now)
-                .x_grid_spacer(time_marks)
+                .x_grid_spacer(move |input| spaced_marks(input, axis_pixels))
                 .x_axis_formatter(|mark, _| time_label(mark))
-        }
+        };
 
         // Beside each other, each side's T is shown over its own T_mf
         // (the paper's Fig. 2 ratio): the two gases' temperatures can
@@ -624,23 +695,61 @@ impl Controls {
             ui.label(RichText::new("Temperature T(t)").strong())
                 .on_hover_text("Measured T, the mean-field steady state T_mf (Eq. 4, dotted) and the mean-field solution of Eq. 3 from the last change (dashed)");
         }
-        x_bounds(
-            Plot::new("temperature")
-                .show_background(false)
-                .height(height)
-                .legend(legend().position(egui_plot::Corner::LeftBottom))
-                .x_axis_label("t (s)")
-                .y_axis_label(if ratio {
-                    "T / T_mf"
-                } else {
-                    "T = E / (N m v_r²)"
-                })
-                .allow_scroll(false)
-                .include_y(0.0),
-            from,
-            now,
-        )
-        .show(ui, |plot| {
+        let log = self.log_temperature;
+        // on the log axis the plot holds log10 of each value
+        let y_of = move |v: f64| if log { v.log10() } else { v };
+        let y_label = match (ratio, log) {
+            (true, false) => "T / T_mf",
+            (true, true) => "T / T_mf (log scale)",
+            (false, false) => "T = E / (N m v_r²)",
+            (false, true) => "T = E / (N m v_r²) (log scale)",
+        };
+        // The keys of the plots are rows of coloured words above them, not
+        // legends inside: nothing can hide a datum.
+        let haff = !compare && snaps.iter().flatten().any(|s| s.params.h_dr == 0.0);
+        let mut t_key: Vec<(&str, Color32, String)> = if compare {
+            (0..snaps.len())
+                .map(|k| ("—", SIDE_COLORS[k], format!("T {}", SIDE_NAMES[k])))
+                .collect()
+        } else {
+            vec![("—", SIDE_COLORS[0], "T".into())]
+        };
+        let theory = if haff {
+            "Haff's law T₀/(1 + t/τ)² from the change"
+        } else if compare {
+            "Eq. 3 from last change (each side's colour)"
+        } else {
+            "Eq. 3 from last change"
+        };
+        let (theory_color, steady_color, steady) = match (compare, ratio) {
+            (true, true) => (GREY, GREY, "T_mf (= 1)"),
+            (true, false) => (GREY, GREY, "T_mf (Eq. 4)"),
+            (false, _) => (ORANGE, RED, "T_mf (Eq. 4)"),
+        };
+        t_key.push(("- -", theory_color, theory.into()));
+        if !haff {
+            t_key.push(("···", steady_color, steady.into()));
+        }
+        key(ui, &t_key);
+        let mut temperature = Plot::new("temperature")
+            .show_background(false)
+            .height(height)
+            .x_axis_label("t (s)")
+            .y_axis_label(y_label)
+            .allow_scroll(false);
+        temperature = if log {
+            temperature
+                .y_grid_spacer(move |input| decade_marks(input, height))
+                .y_axis_formatter(|mark, _| log_label(mark.value))
+        } else {
+            // round steps, 2-5 labelled marks (egui's own spacer leaves a
+            // short plot with two)
+            temperature
+                .include_y(0.0)
+                .y_grid_spacer(time_marks)
+                .y_axis_formatter(|mark, _| value_label(mark))
+        };
+        x_bounds(temperature, from, now).show(ui, |plot| {
             for (k, s) in snaps.iter().enumerate() {
                 let Some(s) = s else { continue };
                 let (data, theory, steady) = if compare {
@@ -659,9 +768,13 @@ impl Controls {
                 };
                 let mut history = recent(&s.history);
                 for p in &mut history {
-                    p[1] *= scale;
+                    p[1] = y_of(p[1] * scale);
                 }
-                plot.line(Line::new(name("T", k), history).color(data));
+                history.retain(|p| p[1].is_finite());
+                // beside each other the left line is drawn wider, so the
+                // right one on top of it never hides it
+                let width = if compare { [3.0, 1.5][k] } else { 1.5 };
+                plot.line(Line::new(name("T", k), history).color(data).width(width));
                 let mf = s.params.mean_field();
                 let t_start = from.map_or(s.change[0], |t0| t0.max(s.change[0]));
                 let t_end = s.gas.time.max(t_start + 1e-9);
@@ -673,12 +786,15 @@ impl Controls {
                 let ode_points: PlotPoints = times
                     .iter()
                     .zip(&ode)
-                    .filter(|(_, y)| y.is_finite())
-                    .map(|(&t, &y)| [t, y * scale])
+                    .map(|(&t, &y)| [t, y_of(y * scale)])
+                    .filter(|p| p[1].is_finite())
                     .collect();
-                // (unnamed beside each other: the legend keeps to the data)
+                // (unnamed beside each other: the legend keeps to the data);
+                // without driving Eq. 3 is Haff's law
                 let ode_name = if compare {
                     String::new()
+                } else if s.params.h_dr == 0.0 {
+                    "Haff's law T₀/(1 + t/τ)² from the change".into()
                 } else {
                     "Eq. 3 from last change".into()
                 };
@@ -690,7 +806,7 @@ impl Controls {
                 if ratio {
                     if k == 0 {
                         plot.hline(
-                            HLine::new("T_mf", 1.0)
+                            HLine::new("T_mf", y_of(1.0))
                                 .color(Color32::from_rgb(150, 150, 150))
                                 .style(egui_plot::LineStyle::dotted_dense()),
                         );
@@ -699,7 +815,7 @@ impl Controls {
                     && t_mf.is_finite()
                 {
                     plot.hline(
-                        HLine::new(name("T_mf", k), t_mf)
+                        HLine::new(name("T_mf", k), y_of(t_mf))
                             .color(steady)
                             .style(egui_plot::LineStyle::dotted_dense()),
                     );
@@ -710,13 +826,35 @@ impl Controls {
         ui.label(RichText::new("Velocity distribution f(v_x)").strong())
             .on_hover_text("Histogram of v_x over its rms since the last change, log scale; the Gaussian of the same width and the fit f0 exp(-B |v|^α)");
         let mut fits = Vec::new();
+        let mut f_key: Vec<(&str, Color32, String)> = if compare {
+            (0..snaps.len())
+                .map(|k| {
+                    (
+                        "●",
+                        SIDE_COLORS[k],
+                        format!("f(v_x) {} with its fit", SIDE_NAMES[k]),
+                    )
+                })
+                .collect()
+        } else {
+            vec![
+                ("●", SIDE_COLORS[0], "f(v_x)".into()),
+                (
+                    "—",
+                    Color32::from_rgb(220, 120, 0),
+                    "fit f₀ exp(−B |v|^α)".into(),
+                ),
+            ]
+        };
+        f_key.push(("—", GREY, "Gaussian".into()));
+        key(ui, &f_key);
         Plot::new("distribution")
             .show_background(false)
             .height(height)
-            .legend(legend().position(egui_plot::Corner::RightTop))
             .x_axis_label("v_x / rms")
             .y_axis_label("f (log₁₀)")
-            .y_axis_formatter(|mark, _| format!("1e{}", mark.value.round()))
+            .y_grid_spacer(move |input| decade_marks(input, height))
+            .y_axis_formatter(|mark, _| log_label(mark.value))
             .allow_scroll(false)
             .include_x(-8.0)
             .include_x(8.0)
@@ -766,7 +904,14 @@ impl Controls {
                             })
                             .filter(|p| p[1] > -7.0)
                             .collect();
-                        plot.line(Line::new(name(&fit_label, k), fit_points).color(fit_color));
+                        // beside each other the fits are named below the
+                        // plot, not in its legend (which stays small)
+                        let legend_name = if compare {
+                            String::new()
+                        } else {
+                            fit_label.clone()
+                        };
+                        plot.line(Line::new(legend_name, fit_points).color(fit_color));
                     }
                     fits.push(format!(
                         "{}{fit_label} from {} samples",
@@ -786,11 +931,16 @@ impl Controls {
         if self.show_clusters {
             ui.label(RichText::new("Clusters: crystalline fraction").strong())
                 .on_hover_text("Share of disks whose local hexatic order q6 is at least 0.7: near 0 in a homogeneous gas, large once crystalline clusters form (Fig. 1)");
+            if compare {
+                let k: Vec<(&str, Color32, String)> = (0..snaps.len())
+                    .map(|k| ("—", SIDE_COLORS[k], SIDE_NAMES[k].to_string()))
+                    .collect();
+                key(ui, &k);
+            }
             x_bounds(
                 Plot::new("clusters")
                     .show_background(false)
                     .height(height)
-                    .legend(legend())
                     .x_axis_label("t (s)")
                     .y_axis_label("crystalline fraction")
                     .allow_scroll(false)
@@ -878,14 +1028,66 @@ pub fn time_marks(input: egui_plot::GridInput) -> Vec<egui_plot::GridMark> {
         .map(|m| m * magnitude)
         .find(|s| *s >= raw)
         .unwrap_or(10.0 * magnitude);
-    let first = (lo / step).ceil() as i64;
-    let last = (hi / step).floor() as i64;
-    (first..=last)
+    marks_every(lo, hi, step)
+}
+
+/// Marks at every multiple of `step` in `[lo, hi]`.
+fn marks_every(lo: f64, hi: f64, step: f64) -> Vec<egui_plot::GridMark> {
+    ((lo / step).ceil() as i64..=(hi / step).floor() as i64)
         .map(|k| egui_plot::GridMark {
             value: k as f64 * step,
             step_size: step,
         })
         .collect()
+}
+
+/// [`time_marks`] on an axis `pixels` wide, thinned to every second or
+/// fifth step where they would stand under 64 pixels apart (egui_plot
+/// draws an x label only with 60 pixels to itself).
+pub fn spaced_marks(input: egui_plot::GridInput, pixels: f32) -> Vec<egui_plot::GridMark> {
+    let (lo, hi) = input.bounds;
+    let marks = time_marks(input);
+    let Some(step) = marks.first().map(|m| m.step_size) else {
+        return marks;
+    };
+    let per_step = pixels as f64 * step / (hi - lo);
+    let Some(factor) = [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .find(|f| f * per_step >= 64.0)
+    else {
+        return Vec::new();
+    };
+    marks_every(lo, hi, step * factor)
+}
+
+/// Marks of a log10 axis `height` pixels tall: every decade, or every
+/// second or fifth, whichever keeps them 30 pixels apart (closer, egui
+/// hides their labels).
+pub fn decade_marks(input: egui_plot::GridInput, height: f32) -> Vec<egui_plot::GridMark> {
+    let (lo, hi) = input.bounds;
+    let span = hi - lo;
+    if !(span.is_finite() && span > 0.0) {
+        return Vec::new();
+    }
+    let per_decade = height as f64 / span;
+    let step = [1.0, 2.0, 5.0, 10.0]
+        .into_iter()
+        .find(|s| s * per_decade >= 30.0)
+        .unwrap_or(10.0);
+    marks_every(lo, hi, step)
+}
+
+/// A tick label of [`time_marks`] on a value axis: as [`time_label`]
+/// while the step is at least 10⁻³, `m.me-n` for every mark of an axis of
+/// smaller steps.
+pub fn value_label(mark: egui_plot::GridMark) -> String {
+    if mark.value == 0.0 {
+        "0".into()
+    } else if mark.step_size >= 1e-3 {
+        time_label(mark)
+    } else {
+        format!("{:.1e}", mark.value)
+    }
 }
 
 /// A tick label of [`time_marks`]: as many decimals as its step needs
@@ -969,7 +1171,25 @@ fn color_bar(ui: &mut egui::Ui, lo: &str, title: &str, hi: &str) {
 
 #[cfg(test)]
 mod tests {
-    use super::{decimate, time_label, time_marks};
+    use super::{contrast, decimate, time_label, time_marks};
+    use crate::physics::Preset;
+
+    #[test]
+    fn the_contrast_side_has_the_same_mean_field_temperature() {
+        for name in ["fig1a", "fig3", "homogeneous"] {
+            let p = Preset::find(name).unwrap().params();
+            let q = contrast(&p);
+            assert_ne!(p.delta, q.delta);
+            let (t, u) = (
+                p.mean_field().steady_temperature().unwrap(),
+                q.mean_field().steady_temperature().unwrap(),
+            );
+            assert!((t / u - 1.0).abs() < 1e-9, "{name}: T_mf {t} against {u}");
+        }
+        // fig1a (δ = 1, r = 0.97, T_mf ≈ 5.1e-4) needs H_dr ≈ 5.1e-4 /s at δ = 0
+        let q = contrast(&Preset::find("fig1a").unwrap().params());
+        assert!((q.h_dr / 5.1e-4 - 1.0).abs() < 0.05, "H_dr = {}", q.h_dr);
+    }
 
     #[test]
     fn time_axes_get_a_few_round_labelled_ticks_at_every_zoom() {

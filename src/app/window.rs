@@ -35,6 +35,8 @@ pub struct WindowOptions {
     pub preset: Option<String>,
     /// Stop after this many frames.
     pub frames: Option<u64>,
+    /// Stop at the first frame showing this simulated time on every side, s.
+    pub until: Option<f64>,
     /// Save what the window shows as this PNG before stopping.
     pub screenshot: Option<PathBuf>,
     /// Live changes applied at the third frame, as the sliders would.
@@ -56,6 +58,8 @@ pub struct WindowOptions {
     /// Simulated seconds per wall second (one of the speed choices);
     /// `None`: as fast as possible.
     pub speed: Option<f64>,
+    /// Temperature plot on a log axis.
+    pub log_temperature: bool,
 }
 
 /// What a window session showed of one side, for scripts.
@@ -262,6 +266,7 @@ pub fn run_window(options: WindowOptions) -> Result<WindowReport, WindowError> {
     if let Some(x) = options.speed {
         controls.set_speed(x);
     }
+    controls.log_temperature = options.log_temperature;
     let egui_ctx = egui::Context::default();
     install_fonts(&egui_ctx);
     let mut app = App {
@@ -683,7 +688,8 @@ impl App {
         };
         let want_shot = requests.screenshot
             || (self.options.screenshot.is_some()
-                && self.options.frames.is_some_and(|n| self.frames + 1 >= n));
+                && (self.options.frames.is_some_and(|n| self.frames + 1 >= n)
+                    || reached(self.options.until, &self.sides)));
         // the panels' colour: they are drawn without a fill of their own
         let clear = gfx.disks[0].encode_color(
             self.egui_ctx
@@ -839,7 +845,8 @@ impl App {
 
         // ---- bookkeeping ----
         // scripted runs count frames from the first state shown
-        if self.options.frames.is_some() && self.sides.iter().any(|s| s.latest.is_none()) {
+        let scripted = self.options.frames.is_some() || self.options.until.is_some();
+        if scripted && self.sides.iter().any(|s| s.latest.is_none()) {
             return;
         }
         self.frames += 1;
@@ -852,10 +859,21 @@ impl App {
             self.controls.fps = (self.frames - count) as f64 / dt;
             self.fps_clock = (Instant::now(), self.frames);
         }
-        if self.options.frames.is_some_and(|n| self.frames >= n) {
+        if self.options.frames.is_some_and(|n| self.frames >= n)
+            || reached(self.options.until, &self.sides)
+        {
             event_loop.exit();
         }
     }
+}
+
+/// Whether every side's latest state is at `until` (`--until`) or later.
+fn reached(until: Option<f64>, sides: &[Side]) -> bool {
+    until.is_some_and(|t| {
+        sides
+            .iter()
+            .all(|s| s.latest.as_ref().is_some_and(|l| l.gas.time >= t))
+    })
 }
 
 /// Where a screenshot goes: the `--screenshot` file for scripted runs, a
@@ -934,9 +952,18 @@ fn gas_views(
                         .crystalline_fraction
                         .map(|f| format!(" · crystalline {:.1}%", 100.0 * f))
                         .unwrap_or_default();
+                    // "left: fig1a · crystalline 3%", or "right: crystalline 0%"
+                    let head = if name.is_empty() {
+                        crystal.trim_start_matches(" · ").to_string()
+                    } else {
+                        format!("{name}{crystal}")
+                    };
                     format!(
-                        "{}: {name}\nδ = {}, r = {}{crystal}",
-                        SIDE_NAMES[k], s.params.delta, s.params.r
+                        "{}: {head}\nδ = {}, r = {}, H_dr = {} /s",
+                        SIDE_NAMES[k],
+                        s.params.delta,
+                        s.params.r,
+                        crate::app::ui::three_digits(s.params.h_dr)
                     )
                 }
                 None => format!("{}: {name}\nstarting", SIDE_NAMES[k]),

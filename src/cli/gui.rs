@@ -23,8 +23,11 @@ pub struct GuiArgs {
     /// Draw this many frames, then close (for scripts and tests)
     #[arg(long, value_name = "N")]
     frames: Option<u64>,
-    /// With --frames: save what the window showed in its last frame as this PNG
-    #[arg(long, value_name = "FILE.png", requires = "frames")]
+    /// Close at the first frame that shows this much simulated time, s, on every side (for scripts and pictures whose captions give the time)
+    #[arg(long, value_name = "SECONDS")]
+    until: Option<f64>,
+    /// With --frames or --until: save what the window showed in its last frame as this PNG
+    #[arg(long, value_name = "FILE.png")]
     screenshot: Option<PathBuf>,
     /// Change a live parameter at the third frame as its slider would: r=VALUE, delta=VALUE or h_dr=VALUE (repeatable)
     #[arg(long, value_name = "NAME=VALUE")]
@@ -50,6 +53,9 @@ pub struct GuiArgs {
     /// Simulated seconds per wall second: 0.1, 0.3, 1, 3 or 10 [default: as fast as possible]
     #[arg(long, value_name = "X")]
     speed: Option<f64>,
+    /// Start with the temperature plot on a log axis (the "log T" box), for a gas that cools by decades
+    #[arg(long = "log-t")]
+    log_t: bool,
     /// Frames per second of wall time the recording keeps, 0.1 to 50
     #[arg(long, value_name = "FPS", default_value_t = 10.0)]
     record_fps: f64,
@@ -113,7 +119,20 @@ pub fn gui(a: &GuiArgs) -> Result<(), Failure> {
         .validate()
         .map_err(|e| Failure::Input(format!("invalid parameter: {e}")))?;
     if let Some(p) = &a.screenshot {
+        if a.frames.is_none() && a.until.is_none() {
+            return Err(Failure::Input(format!(
+                "--screenshot {}: say when to take it, with --frames N or --until SECONDS",
+                p.display()
+            )));
+        }
         files::check_writable(p)?;
+    }
+    if let Some(t) = a.until
+        && !(t.is_finite() && t > 0.0 && t <= 1e6)
+    {
+        return Err(Failure::Input(format!(
+            "--until {t}: simulated seconds in (0, 1e6]"
+        )));
     }
     if a.frames == Some(0) {
         return Err(Failure::Input(
@@ -157,6 +176,7 @@ pub fn gui(a: &GuiArgs) -> Result<(), Failure> {
         params: params.clone(),
         preset: sim.preset.clone(),
         frames: a.frames,
+        until: a.until,
         screenshot: a.screenshot.clone(),
         live,
         large: a.large,
@@ -167,11 +187,12 @@ pub fn gui(a: &GuiArgs) -> Result<(), Failure> {
         record: a.record.clone(),
         record_fps: a.record_fps,
         speed: a.speed,
+        log_temperature: a.log_t,
     };
     share_cores_with_the_simulation();
     match run_window(options) {
         Ok(report) => {
-            if a.frames.is_some() {
+            if a.frames.is_some() || a.until.is_some() {
                 println!(
                     "{}",
                     serde_json::to_string(&report).expect("report serialises")

@@ -31,7 +31,8 @@ use rand_pcg::Pcg64Mcg;
 use serde::Serialize;
 
 use super::distribution::{BINS, Pooled, RANGE};
-use crate::analysis::fit::{StretchedExponential, Weighting, fit_stretched_exponential};
+pub use crate::analysis::alpha_method::{DECLARED, Method};
+use crate::analysis::fit::{StretchedExponential, Weighting};
 
 /// Velocities per synthetic ensemble: 10⁵ and 10⁶, about the independent
 /// samples of a figure point's pooled runs (7 × 10⁶ velocities, correlated
@@ -40,81 +41,10 @@ pub const SAMPLES: [usize; 2] = [100_000, 1_000_000];
 /// Ensembles per distribution and size.
 pub const REPLICAS: usize = 16;
 
-/// A fit of α: weighting, range, bin width and least count.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct Method {
-    /// How bins are weighed.
-    #[serde(serialize_with = "weighting_name")]
-    pub weighting: Weighting,
-    /// Bins with `|v_x|/rms` up to this are fitted.
-    pub v_max: f64,
-    /// Bins of the pooled layout (0.1 rms wide) merged into one.
-    pub merge: usize,
-    /// Bins with fewer counts are left out.
-    pub min_count: u64,
-}
-
-fn weighting_name<S: serde::Serializer>(w: &Weighting, s: S) -> Result<S::Ok, S::Error> {
-    s.serialize_str(match w {
-        Weighting::Unweighted => "unweighted",
-        Weighting::Counts => "count-weighted",
-    })
-}
-
-/// The method every α of the figures is measured with: chosen by the study
-/// of this module (the candidate of least worst-case error), not by
-/// agreement with the paper.
-pub const DECLARED: Method = Method {
-    weighting: Weighting::Counts,
-    v_max: 8.0,
-    merge: 1,
-    min_count: 10,
-};
-
 impl Method {
-    /// Width of its bins, in rms.
-    pub fn bin_width(&self) -> f64 {
-        self.merge as f64 * 2.0 * RANGE / BINS as f64
-    }
-
-    /// A short readable name.
-    pub fn label(&self) -> String {
-        format!(
-            "{}, |v| ≤ {} rms, bins {:.1} rms, ≥ {} counts",
-            match self.weighting {
-                Weighting::Unweighted => "unweighted",
-                Weighting::Counts => "count-weighted",
-            },
-            self.v_max,
-            self.bin_width(),
-            self.min_count
-        )
-    }
-
     /// The fit of `pooled` (the figures' layout) by this method.
     pub fn fit(&self, pooled: &Pooled) -> Option<StretchedExponential> {
-        let m = self.merge.max(1);
-        let total: f64 = pooled.counts.iter().sum();
-        let width = self.bin_width();
-        let mut centers = Vec::new();
-        let mut density = Vec::new();
-        let mut counts = Vec::new();
-        for (c, v) in pooled.counts.chunks(m).zip(pooled.centers.chunks(m)) {
-            let center = v.iter().sum::<f64>() / v.len() as f64;
-            let count: f64 = c.iter().sum();
-            let inside = center.abs() + 0.5 * width <= self.v_max + 1e-9;
-            centers.push(center);
-            density.push(count / (total * width).max(1e-300));
-            counts.push(if inside { count.round() as u64 } else { 0 });
-        }
-        fit_stretched_exponential(
-            &centers,
-            &density,
-            &counts,
-            0.0,
-            self.min_count,
-            self.weighting,
-        )
+        self.fit_layout(&pooled.centers, &pooled.counts)
     }
 }
 

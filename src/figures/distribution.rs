@@ -243,6 +243,18 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_pooled_layout_is_the_declared_methods_layout() {
+        let width = 2.0 * RANGE / BINS as f64;
+        assert!((width - crate::analysis::alpha_method::LAYOUT_BIN).abs() < 1e-12);
+        #[cfg(feature = "gui")]
+        {
+            let window = 2.0 * crate::app::simulation_thread::DISTRIBUTION_RANGE
+                / crate::app::simulation_thread::DISTRIBUTION_BINS as f64;
+            assert!((window - width).abs() < 1e-12, "the window's bins");
+        }
+    }
+
+    #[test]
     fn paper_style_rounds_like_the_paper() {
         assert_eq!(paper_style(1.0512, 0.09), "1.05(9)");
         assert_eq!(paper_style(2.1, 0.09), "2.10(9)");
