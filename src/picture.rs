@@ -8,7 +8,7 @@ use image::RgbaImage;
 use crate::analysis::structure::local_hexatic_order;
 use crate::physics::GasState;
 use crate::render::color::{Palette, viridis};
-use crate::render::overlay::{self, Legend};
+use crate::render::overlay::{self, ColorBar};
 use crate::render::{DiskRenderer, Gpu, RenderError, Rgba, Scene, View};
 
 /// How disks are coloured.
@@ -148,7 +148,7 @@ pub fn snapshot(
         Some(note) => format!("{caption}, {note}"),
         None => caption.to_string(),
     };
-    let legend = Legend {
+    let legend = ColorBar {
         title: scale.title,
         lo: scale.lo,
         hi: scale.hi,

@@ -284,9 +284,9 @@ fn the_cluster_lifetime_is_the_decay_time_of_the_label_correlation() {
 #[test]
 fn legend_covers_no_data_in_any_figure() {
     use granular_gas::figures::ensemble;
+    use granular_gas::figures::output::reduce_figure;
     use granular_gas::figures::plan;
     use granular_gas::figures::plot::{Options, data_pixels, render};
-    use granular_gas::figures::report::reduce_figure;
     let dir = scratch("legends");
     let o = figures(&dir, &["--smoke"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

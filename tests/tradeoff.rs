@@ -88,7 +88,7 @@ fn quick_tradeoff_writes_the_chart_and_a_row_per_setting() {
     let t_ref = json[0]["reference"]["t_eq"].as_f64().unwrap();
     let p = Params {
         n: 256,
-        ..granular_gas::experiment::tradeoff::Scene::Homogeneous.params()
+        ..granular_gas::experiment::tradeoff::Scenario::Homogeneous.params()
     };
     let t_mf = common::t_mf(&p);
     assert!(

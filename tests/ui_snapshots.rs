@@ -9,7 +9,7 @@
 //! so every run draws the same data.
 
 use egui_kittest::{Harness, SnapshotOptions, SnapshotResults};
-use granular_gas::app::simulation_thread::{Command, Snapshot, Worker};
+use granular_gas::app::simulation_thread::{SimCommand, Snapshot, Worker};
 use granular_gas::app::ui::{Controls, SideControls, contrast};
 use granular_gas::physics::{Params, Preset};
 use granular_gas::picture::ColorMode;
@@ -25,9 +25,9 @@ fn options() -> SnapshotOptions {
 fn snapshot_of(params: Params, steps: usize) -> Snapshot {
     let mut w = Worker::new(params);
     w.reset();
-    w.apply(Command::SetClusterMeasure(true));
+    w.apply(SimCommand::SetClusterMeasure(true));
     for _ in 0..steps {
-        w.apply(Command::Step);
+        w.apply(SimCommand::Step);
         // one snapshot a step, as the window takes them: the cluster
         // measure's series grows with each
         w.snapshot();

@@ -3,6 +3,7 @@
 //! the simulation thread.
 
 pub mod mailbox;
+pub mod plots;
 pub mod recorder;
 pub mod simulation_thread;
 pub mod ui;

@@ -24,7 +24,7 @@ use crate::picture::{self, ColorMode};
 
 /// What the window asks of the simulation.
 #[derive(Clone, Debug, PartialEq)]
-pub enum Command {
+pub enum SimCommand {
     /// A live parameter ([`LIVE`](crate::physics::live::LIVE)): r, δ or
     /// H_dr, checked against its range; a value outside it is refused with
     /// a message.
@@ -101,7 +101,7 @@ pub struct Snapshot {
     /// `(t, T)` since the last reset (at most [`HISTORY`] points).
     pub history: Vec<[f64; 2]>,
     /// Crystalline fraction now ([`crystalline_fraction`]), when measured
-    /// ([`Command::SetClusterMeasure`]).
+    /// ([`SimCommand::SetClusterMeasure`]).
     pub crystalline_fraction: Option<f64>,
     /// `(t, crystalline fraction)` since the last reset, one point per
     /// snapshot while measured (at most [`HISTORY`] points).
@@ -330,17 +330,17 @@ impl Worker {
         self.distribution = None;
     }
 
-    /// Applies one command. Returns `false` for [`Command::Quit`].
-    pub fn apply(&mut self, command: Command) -> bool {
+    /// Applies one command. Returns `false` for [`SimCommand::Quit`].
+    pub fn apply(&mut self, command: SimCommand) -> bool {
         match command {
-            Command::SetLive(field, value) => match field.parameter().check(value) {
+            SimCommand::SetLive(field, value) => match field.parameter().check(value) {
                 Ok(()) => {
                     field.set(&mut self.params, value);
                     self.update_settings();
                 }
                 Err(e) => self.refuse(format!("refused: {e}")),
             },
-            Command::SetPaused(p) => {
+            SimCommand::SetPaused(p) => {
                 self.paused = p;
                 if !matches!(self.status, Status::Failed(_)) && self.sim.is_some() {
                     self.status = if p { Status::Paused } else { Status::Running };
@@ -350,7 +350,7 @@ impl Worker {
                     self.paused = true;
                 }
             }
-            Command::Step => {
+            SimCommand::Step => {
                 self.paused = true;
                 if self.sim.is_some() && !matches!(self.status, Status::Failed(_)) {
                     self.status = Status::Paused;
@@ -359,21 +359,21 @@ impl Worker {
                     self.advance_to(t + dt);
                 }
             }
-            Command::Reset(p) => match p.validate() {
+            SimCommand::Reset(p) => match p.validate() {
                 Ok(()) => self.reset_to(*p),
                 Err(e) => self.refuse(format!(
                     "Reset refused: {e}; the gas runs on with its parameters"
                 )),
             },
-            Command::SetSpeed(s) => self.speed = s.filter(|v| v.is_finite() && *v > 0.0),
-            Command::SetColorMode(m) => self.color_mode = m,
-            Command::SetClusterMeasure(on) => {
+            SimCommand::SetSpeed(s) => self.speed = s.filter(|v| v.is_finite() && *v > 0.0),
+            SimCommand::SetColorMode(m) => self.color_mode = m,
+            SimCommand::SetClusterMeasure(on) => {
                 self.measure_clusters = on;
                 if !on {
                     self.crystalline = None;
                 }
             }
-            Command::Quit => return false,
+            SimCommand::Quit => return false,
         }
         true
     }
@@ -680,7 +680,7 @@ impl Worker {
 /// The window's ends of the simulation thread.
 pub struct SimulationHandle {
     /// Commands to the simulation.
-    pub commands: Sender<Command>,
+    pub commands: Sender<SimCommand>,
     /// Snapshots from it (newest wins).
     pub snapshots: Arc<Mailbox<Snapshot>>,
     /// Snapshots the window has done with, back to the simulation, which
@@ -692,7 +692,7 @@ pub struct SimulationHandle {
 impl SimulationHandle {
     /// Asks the thread to end and waits for it.
     pub fn stop(&mut self) {
-        let _ = self.commands.send(Command::Quit);
+        let _ = self.commands.send(SimCommand::Quit);
         if let Some(t) = self.thread.take() {
             let _ = t.join();
         }
@@ -778,7 +778,7 @@ pub fn spawn_paced(params: Params, pace: Option<(Arc<Pace>, usize)>) -> Simulati
 /// snapshot; a panic in the engine becomes a failure shown in the window.
 fn run(
     params: Params,
-    commands: Receiver<Command>,
+    commands: Receiver<SimCommand>,
     out: Arc<Mailbox<Snapshot>>,
     spent: Arc<Mailbox<Snapshot>>,
     pace: Option<&(Arc<Pace>, usize)>,
@@ -893,10 +893,10 @@ mod tests {
         w.reset();
         assert_eq!(w.status(), &Status::Running);
         for c in [
-            Command::SetLive(LiveField::Restitution, 0.5),
-            Command::SetLive(LiveField::Restitution, 0.8),
-            Command::SetLive(LiveField::Delta, 0.5),
-            Command::SetLive(LiveField::DrivingRate, 2.0),
+            SimCommand::SetLive(LiveField::Restitution, 0.5),
+            SimCommand::SetLive(LiveField::Restitution, 0.8),
+            SimCommand::SetLive(LiveField::Delta, 0.5),
+            SimCommand::SetLive(LiveField::DrivingRate, 2.0),
         ] {
             assert!(w.apply(c));
         }
@@ -911,7 +911,7 @@ mod tests {
             ..small()
         };
         assert_eq!(d.kick_std, expected.kick_std());
-        assert!(!w.apply(Command::Quit));
+        assert!(!w.apply(SimCommand::Quit));
     }
 
     #[test]
@@ -921,7 +921,7 @@ mod tests {
         let s = w.snapshot().unwrap();
         assert_eq!(s.crystalline_fraction, None);
         assert!(s.clusters.is_empty());
-        w.apply(Command::SetClusterMeasure(true));
+        w.apply(SimCommand::SetClusterMeasure(true));
         let mut times = Vec::new();
         for _ in 0..5 {
             w.run_for(Duration::from_millis(2), Duration::from_millis(2));
@@ -945,12 +945,12 @@ mod tests {
             s.clusters.windows(2).all(|p| p[0][0] < p[1][0]),
             "one point per moment"
         );
-        w.apply(Command::Reset(Box::new(small())));
+        w.apply(SimCommand::Reset(Box::new(small())));
         assert!(
             w.snapshot().unwrap().clusters.len() <= 1,
             "a reset starts the series again"
         );
-        w.apply(Command::SetClusterMeasure(false));
+        w.apply(SimCommand::SetClusterMeasure(false));
         assert_eq!(w.snapshot().unwrap().crystalline_fraction, None);
     }
 
@@ -960,7 +960,7 @@ mod tests {
         w.reset();
         let steps = |w: &mut Worker, k: usize| {
             for _ in 0..k {
-                w.apply(Command::Step);
+                w.apply(SimCommand::Step);
             }
         };
         // the floor is 5 mean-field relaxation times, 10 s for fig3
@@ -977,7 +977,7 @@ mod tests {
         assert!(s.samples >= 40, "{s:?}");
         assert!(s.blocking.mean > 0.0);
         // a change starts the wait again
-        w.apply(Command::SetLive(LiveField::Restitution, 0.8));
+        w.apply(SimCommand::SetLive(LiveField::Restitution, 0.8));
         steps(&mut w, 10);
         assert_eq!(w.snapshot().unwrap().steady, None);
     }
@@ -1010,7 +1010,7 @@ mod tests {
     fn runaway_driving_is_reported_and_pauses() {
         let mut w = Worker::new(small());
         w.reset();
-        w.apply(Command::SetLive(LiveField::Delta, 2.0));
+        w.apply(SimCommand::SetLive(LiveField::Delta, 2.0));
         w.run_for(Duration::from_millis(5), Duration::from_millis(5));
         match w.status() {
             Status::Failed(m) => assert!(m.contains("3/2"), "{m}"),
@@ -1018,11 +1018,11 @@ mod tests {
         }
         assert!(!w.is_running());
         // resuming does not run a failed simulation; a reset does
-        w.apply(Command::SetPaused(false));
+        w.apply(SimCommand::SetPaused(false));
         assert!(!w.is_running());
-        w.apply(Command::SetLive(LiveField::Delta, 1.0));
-        w.apply(Command::Reset(Box::new(small())));
-        w.apply(Command::SetPaused(false));
+        w.apply(SimCommand::SetLive(LiveField::Delta, 1.0));
+        w.apply(SimCommand::Reset(Box::new(small())));
+        w.apply(SimCommand::SetPaused(false));
         assert!(w.is_running());
     }
 
@@ -1038,7 +1038,7 @@ mod tests {
         assert!(s.gas.is_empty());
         let mut w = Worker::new(small());
         w.reset();
-        w.apply(Command::Reset(Box::new(dense)));
+        w.apply(SimCommand::Reset(Box::new(dense)));
         let s = w.snapshot().unwrap();
         assert!(matches!(s.status, Status::Failed(_)));
         assert_eq!(s.gas.len(), 100, "the old gas stays on screen");
@@ -1049,7 +1049,7 @@ mod tests {
         let mut w = Worker::new(small());
         w.reset();
         let t0 = w.simulation().unwrap().time();
-        w.apply(Command::Step);
+        w.apply(SimCommand::Step);
         let t1 = w.simulation().unwrap().time();
         assert!((t1 - t0 - 1.0 / small().f_dr).abs() < 1e-12);
         assert!(!w.is_running());
@@ -1060,10 +1060,10 @@ mod tests {
     fn the_thread_publishes_snapshots_and_obeys_commands() {
         let mut h = spawn(small());
         h.commands
-            .send(Command::SetLive(LiveField::Restitution, 0.7))
+            .send(SimCommand::SetLive(LiveField::Restitution, 0.7))
             .unwrap();
         h.commands
-            .send(Command::SetColorMode(ColorMode::Speed))
+            .send(SimCommand::SetColorMode(ColorMode::Speed))
             .unwrap();
         let deadline = Instant::now() + Duration::from_secs(20);
         let mut seen = None;

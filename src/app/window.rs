@@ -16,7 +16,7 @@ use winit::event_loop::{ActiveEventLoop, EventLoop};
 use winit::window::{Fullscreen, Window, WindowId};
 
 use super::recorder::{Recorder, Recording};
-use super::simulation_thread::{Command, Pace, SimulationHandle, Snapshot, Status, spawn_paced};
+use super::simulation_thread::{Pace, SimCommand, SimulationHandle, Snapshot, Status, spawn_paced};
 use super::ui::{Controls, SIDE_NAMES, SideControls, contrast};
 use crate::experiment::files;
 use crate::physics::Params;
@@ -174,9 +174,9 @@ impl Side {
     ) -> Side {
         let sim = spawn_paced(params, Some((Arc::clone(pace), k)));
         if color_mode != ColorMode::Uniform {
-            let _ = sim.commands.send(Command::SetColorMode(color_mode));
+            let _ = sim.commands.send(SimCommand::SetColorMode(color_mode));
         }
-        let _ = sim.commands.send(Command::SetClusterMeasure(clusters));
+        let _ = sim.commands.send(SimCommand::SetClusterMeasure(clusters));
         Side {
             sim,
             latest: None,
@@ -499,9 +499,9 @@ impl App {
             let _ = side
                 .sim
                 .commands
-                .send(Command::SetSpeed(self.controls.speed_setting()));
+                .send(SimCommand::SetSpeed(self.controls.speed_setting()));
             if self.controls.paused {
-                let _ = side.sim.commands.send(Command::SetPaused(true));
+                let _ = side.sim.commands.send(SimCommand::SetPaused(true));
             }
             self.sides.push(side);
             // both start from switch-on together

@@ -9,8 +9,8 @@ use clap::Args;
 
 use super::Failure;
 use crate::figures::ensemble::{self, EnsembleError, RunRecord, Steadiness};
+use crate::figures::output;
 use crate::figures::plan::{self, Budget, FigurePlan};
-use crate::figures::report;
 
 /// Flags of `granular-gas figures`.
 #[derive(Args, Debug)]
@@ -159,7 +159,7 @@ pub fn figures(a: &FiguresArgs) -> Result<(), Failure> {
         by_key.entry(r.key.clone()).or_default().push(r);
     }
     for p in &plans {
-        report::write_figure(&a.out, p, &by_key).map_err(Failure::Input)?;
+        output::write_figure(&a.out, p, &by_key).map_err(Failure::Input)?;
         eprintln!("wrote {}", a.out.join(format!("{}.png", p.name)).display());
     }
     eprint!("{}", unsteady_points(&plans, &by_key));

@@ -10,7 +10,7 @@ use clap::Args;
 use super::Failure;
 use crate::experiment::files::{check_writable, write_atomically, write_json};
 use crate::experiment::run::RunError;
-use crate::experiment::tradeoff::{self, Budget, Row, Scene, SceneResult};
+use crate::experiment::tradeoff::{self, Effort, Row, Scenario, SceneResult};
 use crate::figures::tradeoff_chart;
 
 /// Flags of `granular-gas tradeoff`.
@@ -141,10 +141,10 @@ fn print_scene(s: &SceneResult) {
 }
 
 pub fn tradeoff(a: &TradeoffArgs) -> Result<(), Failure> {
-    let scenes: Vec<Scene> = match a.scene.as_deref() {
-        None => Scene::ALL.to_vec(),
+    let scenes: Vec<Scenario> = match a.scene.as_deref() {
+        None => Scenario::ALL.to_vec(),
         Some(name) => vec![
-            Scene::ALL
+            Scenario::ALL
                 .into_iter()
                 .find(|s| s.name() == name)
                 .ok_or_else(|| {
@@ -155,9 +155,9 @@ pub fn tradeoff(a: &TradeoffArgs) -> Result<(), Failure> {
         ],
     };
     let budget = if a.quick {
-        Budget::QUICK
+        Effort::QUICK
     } else {
-        Budget::DEFAULT
+        Effort::DEFAULT
     };
     std::fs::create_dir_all(&a.out).map_err(|e| {
         Failure::Input(format!("cannot create the folder {}: {e}", a.out.display()))

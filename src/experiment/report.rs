@@ -45,7 +45,7 @@ pub struct Derived {
 
 /// The steady-state averaging window.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct Window {
+pub struct AveragingWindow {
     /// Start, s after switch-on.
     pub start: f64,
     /// End, s.
@@ -171,7 +171,7 @@ pub struct Report {
     /// Largest overlap at a collision, as a fraction of the diameter.
     pub max_overlap: f64,
     /// The steady-state window.
-    pub window: Window,
+    pub window: AveragingWindow,
     /// The evidence that it was steady (stationary runs with samples).
     pub steady_state: Option<SteadyStateEvidence>,
     /// Event counts after switch-on.
@@ -234,7 +234,7 @@ pub fn energy_balance(initial: f64, final_: f64, sums: EnergySums) -> EnergyBala
 /// The steady-state window of a finished run, in numbers.
 pub struct WindowAverages<T> {
     /// The window and its block-averaging estimate.
-    pub window: Window,
+    pub window: AveragingWindow,
     /// Its length, s.
     pub seconds: f64,
     /// Whether it holds samples and time.
@@ -306,7 +306,7 @@ impl<D: Dynamics> RunState<D> {
         let energy_time = D::energy_sums(&tallies).energy_time;
         let unit = self.sim.energy_unit();
         WindowAverages {
-            window: Window {
+            window: AveragingWindow {
                 start,
                 end: t_end,
                 samples: self.steady.len(),

@@ -35,7 +35,7 @@ use crate::physics::settings::Settings;
 use crate::physics::soft_disks::SoftError;
 use crate::physics::{EngineError, GasState, Geometry, Simulation};
 
-pub use super::report::{Derived, EnergyBalance, Report, RunOutput, Window};
+pub use super::report::{AveragingWindow, Derived, EnergyBalance, Report, RunOutput};
 
 /// Bins of the velocity histogram, over ±`HISTOGRAM_HALF_WIDTH` thermal speeds.
 pub const HISTOGRAM_BINS: usize = 400;

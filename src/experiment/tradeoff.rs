@@ -34,30 +34,30 @@ use super::soft_run::{SoftRunError, SoftSettings, run_soft};
 
 /// The two scenes of the comparison.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-pub enum Scene {
+pub enum Scenario {
     /// Homogeneous driving, δ = 0.
     Homogeneous,
     /// Multiplicative driving, δ = 1.
     Multiplicative,
 }
 
-impl Scene {
+impl Scenario {
     /// Both scenes.
-    pub const ALL: [Scene; 2] = [Scene::Homogeneous, Scene::Multiplicative];
+    pub const ALL: [Scenario; 2] = [Scenario::Homogeneous, Scenario::Multiplicative];
 
     /// Name in files.
     pub fn name(self) -> &'static str {
         match self {
-            Scene::Homogeneous => "homogeneous",
-            Scene::Multiplicative => "multiplicative",
+            Scenario::Homogeneous => "homogeneous",
+            Scenario::Multiplicative => "multiplicative",
         }
     }
 
     /// Readable title.
     pub fn title(self) -> &'static str {
         match self {
-            Scene::Homogeneous => "homogeneous driving (δ = 0, r = 0.9)",
-            Scene::Multiplicative => "multiplicative driving (δ = 1, r = 0.9)",
+            Scenario::Homogeneous => "homogeneous driving (δ = 0, r = 0.9)",
+            Scenario::Multiplicative => "multiplicative driving (δ = 1, r = 0.9)",
         }
     }
 
@@ -66,8 +66,8 @@ impl Scene {
     /// budget).
     pub fn params(self) -> Params {
         let preset = match self {
-            Scene::Homogeneous => "homogeneous",
-            Scene::Multiplicative => "fig3",
+            Scenario::Homogeneous => "homogeneous",
+            Scenario::Multiplicative => "fig3",
         };
         Preset::find(preset).expect("preset").params()
     }
@@ -75,7 +75,7 @@ impl Scene {
 
 /// How much to run.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Budget {
+pub struct Effort {
     /// Seeds of the reference.
     pub reference_seeds: u64,
     /// Averaging window of the reference, relaxation times.
@@ -88,9 +88,9 @@ pub struct Budget {
     pub n: Option<usize>,
 }
 
-impl Budget {
+impl Effort {
     /// About eight minutes on one core.
-    pub const DEFAULT: Budget = Budget {
+    pub const DEFAULT: Effort = Effort {
         reference_seeds: 4,
         reference_window: 200.0,
         window: 100.0,
@@ -98,7 +98,7 @@ impl Budget {
         n: None,
     };
     /// Tiny and short: exercises every step in seconds; numbers are rough.
-    pub const QUICK: Budget = Budget {
+    pub const QUICK: Effort = Effort {
         reference_seeds: 2,
         reference_window: 40.0,
         window: 20.0,
@@ -175,7 +175,7 @@ pub struct Reference {
 /// One row of `tradeoff.csv`.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Row {
-    /// Scene name.
+    /// Scenario name.
     pub scene: &'static str,
     /// `mean-field`, `event-driven` or `soft-disk`.
     pub method: &'static str,
@@ -288,7 +288,7 @@ enum Setting {
 #[derive(Clone, Debug, Serialize)]
 pub struct SceneResult {
     /// The scene.
-    pub scene: Scene,
+    pub scene: Scenario,
     /// Its reference.
     pub reference: Reference,
     /// One row per method and setting.
@@ -304,7 +304,7 @@ fn format_g(v: f64) -> String {
 }
 
 /// The settings of `scene` under `budget`.
-fn settings(scene: Scene, budget: Budget) -> Vec<Setting> {
+fn settings(scene: Scenario, budget: Effort) -> Vec<Setting> {
     let base = Params {
         n: budget.n.unwrap_or(1089),
         ..scene.params()
@@ -398,15 +398,15 @@ fn settings(scene: Scene, budget: Budget) -> Vec<Setting> {
 }
 
 /// Number of runs `measure_scene` makes (for progress displays).
-pub fn runs_per_scene(budget: Budget) -> usize {
-    budget.reference_seeds as usize + settings(Scene::Homogeneous, budget).len()
+pub fn runs_per_scene(budget: Effort) -> usize {
+    budget.reference_seeds as usize + settings(Scenario::Homogeneous, budget).len()
 }
 
 /// Measures the reference and every setting of `scene`, one run at a time;
 /// `progress` hears the label of each run before it starts.
 pub fn measure_scene(
-    scene: Scene,
-    budget: Budget,
+    scene: Scenario,
+    budget: Effort,
     progress: &mut dyn FnMut(&str),
 ) -> Result<SceneResult, RunError> {
     let base = Params {

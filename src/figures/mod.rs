@@ -1,7 +1,7 @@
 //! The paper's measurements, headless: each figure is one file implementing
 //! [`Figure`] (its points from a budget; its finished runs reduced to data,
 //! fits and a chart); [`plan`] turns figures into independent runs,
-//! [`ensemble`] runs them in parallel and resumably, [`report`] writes each
+//! [`ensemble`] runs them in parallel and resumably, [`output`] writes each
 //! figure's CSV, JSON and PNG.
 
 pub mod alpha_method;
@@ -16,10 +16,10 @@ pub mod fig2;
 pub mod fig3;
 pub mod fig3_inset;
 pub mod nu_scaling;
+pub mod output;
 pub mod plan;
 pub mod plot;
 pub mod relaxation;
-pub mod report;
 pub mod states;
 pub mod tradeoff_chart;
 

@@ -11,7 +11,7 @@ const FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 
 /// A colour scale to explain: `colormap(t)` for `t ∈ [0, 1]` stands for
 /// values from `lo` to `hi` of the quantity `title`.
-pub struct Legend<'a> {
+pub struct ColorBar<'a> {
     /// What the colours mean, with its unit.
     pub title: String,
     /// Value at `t = 0`.
@@ -120,7 +120,7 @@ pub fn draw_strip(
     img: &mut RgbaImage,
     top: u32,
     caption: &str,
-    legend: Option<&Legend<'_>>,
+    legend: Option<&ColorBar<'_>>,
     paper: Rgba,
     ink: Rgba,
 ) {
