@@ -208,9 +208,11 @@ fn every_colour_mode_renders_and_they_differ_where_they_should() {
     let strip = picture::strip_height(300);
     let h = 300 - strip;
     let px = |img: &RgbaImage, p: [f64; 2], w: u32, h: u32| {
-        let q =
-            View::default().to_pixels([p[0] / state.side, p[1] / state.side], w as f64, h as f64);
-        img.get_pixel(q[0] as u32, q[1] as u32).0
+        let q = View::default().to_pixels(
+            glam::DVec2::new(p[0], p[1]) / state.side,
+            glam::DVec2::new(w as f64, h as f64),
+        );
+        img.get_pixel(q.x as u32, q.y as u32).0
     };
     let middle = state.positions[4 * 9 + 4];
     // uniform: the paper's dark disk colour

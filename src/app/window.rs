@@ -924,18 +924,18 @@ fn gas_views(
         .hover_pos()
         .and_then(|p| areas.iter().find(|a| a.contains(p)))
         .unwrap_or(&areas[0]);
-    let (w, h) = (under.width() as f64, under.height() as f64);
+    let size = glam::DVec2::new(under.width() as f64, under.height() as f64);
     if response.dragged() {
         let d = response.drag_delta();
-        view.pan_pixels(d.x as f64, d.y as f64, w, h);
+        view.pan_pixels(glam::DVec2::new(d.x as f64, d.y as f64), size);
     }
     if response.hovered() {
         let scroll = ui.input(|i| i.smooth_scroll_delta.y);
         if scroll != 0.0
             && let Some(p) = response.hover_pos()
         {
-            let q = [(p.x - under.min.x) as f64, (p.y - under.min.y) as f64];
-            view.zoom_about((scroll as f64 / 200.0).exp(), q, w, h);
+            let q = glam::DVec2::new((p.x - under.min.x) as f64, (p.y - under.min.y) as f64);
+            view.zoom_about((scroll as f64 / 200.0).exp(), q, size);
         }
     }
     for (k, area) in areas.iter().enumerate() {

@@ -44,7 +44,7 @@ impl DensityImage {
         self.sums.resize(n * n, [0.0; 4]);
         let s = side as f32;
         for inst in scene.instances.iter().filter(|i| i.kind < 0.5) {
-            let [x, y] = inst.center;
+            let [x, y] = inst.center.to_array();
             if !(0.0..1.0).contains(&x) || !(0.0..1.0).contains(&y) {
                 continue; // a periodic image
             }

@@ -298,14 +298,14 @@ impl DiskRenderer {
     ) {
         let [ax, ay, aw, ah] = area;
         let (w, h) = (aw.max(1) as f64, ah.max(1) as f64);
-        let mut uniform = view.uniform(w, h);
-        let corner = view.to_pixels([0.0, 1.0], w, h);
-        uniform.image_origin = [
-            (ax as f64 + corner[0]).round() as f32,
-            (ay as f64 + corner[1]).round() as f32,
-        ];
+        let size = glam::DVec2::new(w, h);
+        let mut uniform = view.uniform(size);
+        let corner = view.to_pixels(glam::DVec2::new(0.0, 1.0), size);
+        uniform.image_origin = (glam::DVec2::new(ax as f64, ay as f64) + corner)
+            .round()
+            .as_vec2();
         queue.write_buffer(&self.view_buffer, 0, bytemuck::bytes_of(&uniform));
-        let pixels_per_unit = view.pixels_per_unit(w, h);
+        let pixels_per_unit = view.pixels_per_unit(size);
         let side = pixels_per_unit.round().max(1.0);
         self.image_mode = draws_as_image(scene, pixels_per_unit)
             && side <= device.limits().max_texture_dimension_2d as f64;
@@ -324,7 +324,7 @@ impl DiskRenderer {
         self.viewport = [ax as f32, ay as f32, w as f32, h as f32];
         // Cut everything at the box edge, so periodic images show only
         // where they belong (and at the viewport's edge).
-        self.scissor = view.box_rect(w, h).and_then(|r| {
+        self.scissor = view.box_rect(size).and_then(|r| {
             let x0 = (ax as f64 + r.x.floor().max(0.0)) as u32;
             let y0 = (ay as f64 + r.y.floor().max(0.0)) as u32;
             let x1 = ((ax as f64 + (r.x + r.width).ceil()) as u32)

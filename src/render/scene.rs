@@ -15,7 +15,7 @@ static REVISIONS: AtomicU64 = AtomicU64::new(0);
 #[derive(Clone, Copy, Debug, PartialEq, Pod, Zeroable)]
 pub struct Instance {
     /// Centre, box units.
-    pub center: [f32; 2],
+    pub center: glam::Vec2,
     /// Radius (half-side for the box square), box units.
     pub radius: f32,
     /// 0: disk, 1: filled square.
@@ -61,7 +61,7 @@ impl Scene {
         let r = radius / side;
         let mut instances = Vec::with_capacity(positions.len() + positions.len() / 8 + 1);
         instances.push(Instance {
-            center: [0.5, 0.5],
+            center: glam::Vec2::splat(0.5),
             radius: 0.5,
             kind: 1.0,
             color: background,
@@ -83,7 +83,7 @@ impl Scene {
             for &xi in &xs[..nx] {
                 for &yi in &ys[..ny] {
                     instances.push(Instance {
-                        center: [xi as f32, yi as f32],
+                        center: glam::DVec2::new(xi, yi).as_vec2(),
                         radius: r as f32,
                         kind: 0.0,
                         color,
@@ -124,8 +124,8 @@ mod tests {
         );
         // box + 1 + 2 + 4
         assert_eq!(s.instances.len(), 1 + 1 + 2 + 4);
-        assert_eq!(s.instances[2].center, [0.05, 0.5]);
-        assert_eq!(s.instances[3].center, [1.05, 0.5]);
+        assert_eq!(s.instances[2].center, glam::Vec2::new(0.05, 0.5));
+        assert_eq!(s.instances[3].center, glam::Vec2::new(1.05, 0.5));
         assert!(s.instances[4..].iter().all(|i| i.radius == 0.1));
     }
 }
