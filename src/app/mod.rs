@@ -2,6 +2,7 @@
 //! draws the live gas and egui draws the controls and plots over it, fed by
 //! the simulation thread.
 
+pub mod gas_view;
 pub mod mailbox;
 pub mod plots;
 pub mod recorder;
