@@ -340,12 +340,26 @@ impl Controls {
         }
     }
 
-    /// The control panel.
+    /// The control panel: which side the controls act on, the live
+    /// parameters, those applied on reset, the presets, running, colour
+    /// and the classroom tools, each in its own section.
     pub fn panel(&mut self, ui: &mut egui::Ui) {
         ui.heading("granular-gas");
         ui.label("Driven inelastic hard disks (Cafiero, Luding & Herrmann 2000)");
         ui.separator();
+        self.side_choice(ui);
+        self.live_physics(ui);
+        self.on_reset(ui);
+        self.presets(ui);
+        self.running(ui);
+        self.classroom(ui);
+        if let Some(m) = &self.message {
+            ui.label(RichText::new(m).small());
+        }
+    }
 
+    /// In the compare view: which side the controls act on.
+    fn side_choice(&mut self, ui: &mut egui::Ui) {
         if self.sides.len() > 1 {
             ui.horizontal(|ui| {
                 ui.label("controls act on");
@@ -359,6 +373,10 @@ impl Controls {
                 }
             });
         }
+    }
+
+    /// One slider per live parameter (`physics::live`), sent at once.
+    fn live_physics(&mut self, ui: &mut egui::Ui) {
         let shown = self.shown();
         ui.label(RichText::new("Live physics").strong());
         for live in &LIVE {
@@ -371,6 +389,11 @@ impl Controls {
                 self.set_live(live.field, value);
             }
         }
+    }
+
+    /// N, ν, f_dr and the seed, applied on Reset (and to the linked sides).
+    fn on_reset(&mut self, ui: &mut egui::Ui) {
+        let shown = self.shown();
         let before = self.sides[shown].params.clone();
         let p = &mut self.sides[shown].params;
 
@@ -422,7 +445,11 @@ impl Controls {
                 q.seed = edited.seed;
             }
         }
+    }
 
+    /// The paper's presets, and the compare view's switch.
+    fn presets(&mut self, ui: &mut egui::Ui) {
+        let shown = self.shown();
         ui.separator();
         ui.label(RichText::new("Presets").strong());
         let mut chosen = None;
@@ -458,7 +485,10 @@ impl Controls {
         {
             self.requests.compare = Some(compare);
         }
+    }
 
+    /// Pause, Step, Reset, the speed and the colour mode.
+    fn running(&mut self, ui: &mut egui::Ui) {
         ui.separator();
         ui.horizontal(|ui| {
             let label = if self.paused { "Run" } else { "Pause" };
@@ -519,7 +549,10 @@ impl Controls {
             ColorMode::Speed => color_bar(ui, "0", "speed / rms speed", "≥ 2.5"),
             ColorMode::Structure => color_bar(ui, "0 gas", "hexatic order q6", "1 crystal"),
         }
+    }
 
+    /// Screenshot, fullscreen, fit, record, and the classroom's display options.
+    fn classroom(&mut self, ui: &mut egui::Ui) {
         ui.separator();
         ui.label(RichText::new("Classroom").strong());
         ui.horizontal_wrapped(|ui| {
@@ -562,10 +595,6 @@ impl Controls {
         ui.checkbox(&mut self.projector, "projector colours")
             .on_hover_text("Light background and high contrast for a projector; colour maps stay readable for colour-blind viewers");
         ui.label(RichText::new("Keys: Space pause · N step · R reset · S screenshot · G record · F fullscreen · wheel zoom · drag pan").small());
-
-        if let Some(m) = &self.message {
-            ui.label(RichText::new(m).small());
-        }
     }
 
     /// The status line of each side.

@@ -18,7 +18,7 @@ use winit::window::{Fullscreen, Window, WindowId};
 use super::gas_view::gas_views;
 use super::recorder::{Recorder, Recording};
 use super::simulation_thread::{Pace, SimCommand, SimulationHandle, Snapshot, Status, spawn_paced};
-use super::ui::{Controls, SIDE_NAMES, SideControls, contrast};
+use super::ui::{Controls, SIDE_NAMES, SideControls, WindowRequests, contrast};
 use crate::experiment::files;
 use crate::physics::Params;
 use crate::physics::live::LiveField;
@@ -635,7 +635,23 @@ impl App {
                 .set_fullscreen(self.fullscreen.then_some(Fullscreen::Borderless(None)));
         }
 
-        // ---- draw ----
+        self.draw(output, &requests);
+
+        // ---- requests that change the sides or the recording ----
+        if let Some(on) = requests.compare {
+            self.set_compare(on);
+        }
+        if requests.toggle_recording {
+            self.toggle_recording();
+        }
+
+        self.count_frame(event_loop);
+    }
+
+    /// Draws the frame egui laid out (`output`) and the gas under it, takes
+    /// the screenshot asked for and the recording's frame.
+    fn draw(&mut self, output: egui::FullOutput, requests: &WindowRequests) {
+        let Some(gfx) = self.gfx.as_mut() else { return };
         let ppp = output.pixels_per_point;
         let jobs = self.egui_ctx.tessellate(output.shapes, ppp);
         let screen = egui_wgpu::ScreenDescriptor {
@@ -835,16 +851,11 @@ impl App {
                 Err(e) => self.controls.message = Some(format!("recording: {e}")),
             }
         }
+    }
 
-        // ---- requests that change the sides or the recording ----
-        if let Some(on) = requests.compare {
-            self.set_compare(on);
-        }
-        if requests.toggle_recording {
-            self.toggle_recording();
-        }
-
-        // ---- bookkeeping ----
+    /// Counts the frame (from the first state shown, for scripted runs),
+    /// measures the frame rate and closes a scripted run when it is done.
+    fn count_frame(&mut self, event_loop: &ActiveEventLoop) {
         // scripted runs count frames from the first state shown
         let scripted = self.options.frames.is_some() || self.options.until.is_some();
         if scripted && self.sides.iter().any(|s| s.latest.is_none()) {
