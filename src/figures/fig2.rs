@@ -170,7 +170,7 @@ impl Figure for Fig2 {
                     Vec::new(),
                     COLORS[6],
                 ));
-                let grades = grade_legend(&series, "runs");
+                let grades = grade_legend(&series);
                 series.extend(grades);
                 panels.push(Panel {
                     chart: Chart {

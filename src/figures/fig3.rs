@@ -165,7 +165,7 @@ pub(super) fn alpha_curves(
                 .graded(pts.iter().map(|p| p.3).collect()),
         );
     }
-    let grades = grade_legend(&series, "runs");
+    let grades = grade_legend(&series);
     series.extend(grades);
     for (n, xs) in &at_bound.0 {
         let xs: Vec<String> = xs.iter().map(|x| x.to_string()).collect();

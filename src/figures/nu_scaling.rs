@@ -138,7 +138,7 @@ impl Figure for NuScaling {
             vec![(nus.0, 1.0), (nus.1, 1.0)],
             COLORS[6],
         ));
-        let grades = grade_legend(&ratios, "runs");
+        let grades = grade_legend(&ratios);
         ratios.extend(grades);
         let mut fitted = Vec::new();
         let mut expected = Vec::new();

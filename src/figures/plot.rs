@@ -180,16 +180,8 @@ impl Series {
     /// A legend entry of words only (nothing drawn in the plot).
     pub fn note(text: impl Into<String>) -> Self {
         Series {
-            stroke: None,
-            ..Series::markers(text, Vec::new(), COLORS[6])
-        }
-        .no_marker()
-    }
-
-    fn no_marker(self) -> Self {
-        Series {
             marker: None,
-            ..self
+            ..Series::markers(text, Vec::new(), COLORS[6])
         }
     }
 
@@ -238,8 +230,8 @@ pub const COLORS: [RGBColor; 7] = [
 pub const GRID: [RGBColor; 2] = [RGBColor(214, 214, 214), RGBColor(236, 236, 236)];
 
 /// The legend entries that explain the fill grades present in `series`
-/// (black markers of `shape`), to append to a chart's series.
-pub fn grade_legend(series: &[Series], runs: &str) -> Vec<Series> {
+/// (black circles), to append to a chart's series.
+pub fn grade_legend(series: &[Series]) -> Vec<Series> {
     let present = |f: Fill| {
         series.iter().any(|s| {
             s.marker.is_some()
@@ -256,12 +248,9 @@ pub fn grade_legend(series: &[Series], runs: &str) -> Vec<Series> {
         return out;
     }
     for (fill, text) in [
-        (Fill::Full, format!("filled: all {runs} steady")),
-        (
-            Fill::Half,
-            format!("half-filled: some {runs} steady (no value)"),
-        ),
-        (Fill::Open, format!("open: no {runs} steady (no value)")),
+        (Fill::Full, "filled: all runs steady"),
+        (Fill::Half, "half-filled: some runs steady (no value)"),
+        (Fill::Open, "open: no runs steady (no value)"),
     ] {
         if present(fill) {
             out.push(Series::markers(text, Vec::new(), COLORS[6]).filled(fill));
