@@ -263,6 +263,13 @@ fn bench_repeats_report_the_fastest_and_the_median_of_the_same_events() {
     // The elastic gas at nu = 0.34: every collision is one pair, and the
     // counts add up.
     let collisions = r["collisions"].as_u64().unwrap();
+    // the cost reported is the reported run's: its wall time over its
+    // collisions
+    let wall = r["wall_s"].as_f64().unwrap();
+    assert!(
+        (fastest / (wall * 1e9 / collisions as f64) - 1.0).abs() < 1e-9,
+        "{fastest} ns against {wall} s for {collisions} collisions"
+    );
     assert!(collisions >= 30000);
     assert_eq!(r["events"]["collisions"].as_u64().unwrap(), collisions);
     assert_eq!(r["events"]["kicks"].as_u64().unwrap(), 0);

@@ -279,8 +279,8 @@ fn the_cluster_lifetime_is_the_decay_time_of_the_label_correlation() {
 }
 
 /// Every figure, drawn from the records of a smoke ensemble (real runs of
-/// small gases): no data pixel lies where its legend goes, and the legend
-/// is drawn there.
+/// small gases): no data pixel lies where its legend goes, the legend is
+/// drawn there, and every panel with axes has data inside them.
 #[test]
 fn legend_covers_no_data_in_any_figure() {
     use granular_gas::figures::ensemble;
@@ -300,10 +300,22 @@ fn legend_covers_no_data_in_any_figure() {
         by_key.entry(r.key.clone()).or_default().push(r);
     }
     let mut legends = 0;
+    let mut plots = 0;
     for p in &plans {
         let (reduced, _) = reduce_figure(p, &by_key).unwrap();
         let bare = render(&reduced.panels, Options { legends: false }).unwrap();
         let drawn = render(&reduced.panels, Options::default()).unwrap();
+        // a panel with axes draws data inside them (a panel without data
+        // says so in words and has no axes)
+        for (k, r) in bare.plots.iter().enumerate() {
+            let Some(r) = *r else { continue };
+            plots += 1;
+            assert!(
+                data_pixels(&bare.image, r) > 100,
+                "{} panel {k}: axes with no data drawn in them",
+                p.name
+            );
+        }
         for (k, r) in bare.legends.iter().enumerate() {
             let Some(r) = *r else { continue };
             legends += 1;
@@ -321,4 +333,5 @@ fn legend_covers_no_data_in_any_figure() {
         }
     }
     assert!(legends >= 15, "only {legends} legends drawn");
+    assert!(plots >= 15, "only {plots} panels with axes");
 }

@@ -70,6 +70,10 @@ if ! python3 -c "import ase, PIL" 2>/dev/null; then
 fi
 
 # --- the tests ---------------------------------------------------------------
+# The test command compares pictures, never rewrites them: UPDATE_SNAPSHOTS
+# from the environment would make egui_kittest write the golden pictures
+# (tests/ui_snapshots.rs fails such a run anyway).
+unset UPDATE_SNAPSHOTS
 # Every test binary runs, even after a failure, so that one failure does not
 # hide the others.
 exec cargo test --release --no-fail-fast "$@"

@@ -3,7 +3,8 @@
 //! through wgpu on the software adapter (llvmpipe) and compared with the
 //! PNGs in `tests/snapshots/`. A change of layout fails here; when it is
 //! meant, `UPDATE_SNAPSHOTS=1 cargo test --release --test ui_snapshots`
-//! writes the new pictures (look at them before committing them).
+//! writes the new pictures and fails (look at them, commit them, run again
+//! without it: a run with the variable set never passes).
 //!
 //! The gases are stepped a fixed number of driving periods (no wall clock),
 //! so every run draws the same data.
@@ -13,6 +14,17 @@ use granular_gas::app::simulation_thread::{SimCommand, Snapshot, Worker};
 use granular_gas::app::ui::{Controls, SideControls, contrast};
 use granular_gas::physics::{Params, Preset};
 use granular_gas::picture::ColorMode;
+
+/// With `UPDATE_SNAPSHOTS` set, egui_kittest writes the pictures instead of
+/// comparing them: such a run rewrites, and then fails here, so that no
+/// test run passes without a comparison.
+fn not_rewriting() {
+    assert!(
+        std::env::var_os("UPDATE_SNAPSHOTS").is_none(),
+        "UPDATE_SNAPSHOTS is set: the pictures in tests/snapshots were rewritten, not compared; \
+         look at them, and run the tests again without it"
+    );
+}
 
 /// A few wrong pixels are tolerated: text edges may differ by a pixel
 /// between Mesa builds.
@@ -73,6 +85,7 @@ fn the_control_panel_in_each_colour_mode() {
         results.extend_harness(&mut h);
     }
     results.unwrap();
+    not_rewriting();
 }
 
 #[test]
@@ -82,6 +95,7 @@ fn the_plots_of_one_gas() {
     let mut h = harness((380.0, 760.0), c, move |ui, c| c.plots(ui, &[Some(&s)]));
     h.run();
     h.snapshot("plots_one_gas");
+    not_rewriting();
 }
 
 #[test]
@@ -98,4 +112,5 @@ fn the_compare_view_panel_and_plots() {
     });
     h.run();
     h.snapshot("compare_view");
+    not_rewriting();
 }
