@@ -45,6 +45,12 @@ fn every_bad_parameter_is_rejected_with_its_name_and_range() {
         (&["--v-r", "0"], "--v-r", "(0, ∞)"),
         (&["--delta", "nan"], "--delta", "finite"),
         (&["--sample", "100"], "--sample", "(0, t_end"),
+        // 10^11 samples of 10^-12 s: refused before anything is built
+        (
+            &["--sample", "1e-12"],
+            "--sample",
+            "at least t_end / 1e7 = 1e-8 s",
+        ),
         (&["--t-max", "0.05"], "--t-max", "[t_end = 0.1"),
         (&["--t-max", "nan"], "--t-max", "[t_end = 0.1"),
         (&["--t-max", "1e9"], "--t-max", "trace samples"),

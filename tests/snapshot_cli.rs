@@ -193,3 +193,57 @@ fn snapshot_renders_a_frame_of_a_trajectory() {
     assert_eq!(o.status.code(), Some(2));
     assert!(err(&o).contains("frames 0 to 2"), "{}", err(&o));
 }
+
+/// A frame whose box, radius, positions or disk count are not a gas is
+/// refused with the file, the line and the value (exit 2), before any
+/// cell list is sized from it, and no picture is written.
+#[test]
+fn a_damaged_trajectory_frame_is_refused_with_its_line_and_value() {
+    let dir = scratch("damaged");
+    let header = |side: &str, n: usize| {
+        format!(
+            "{n}\nLattice=\"{side} 0 0 0 {side} 0 0 0 0.002\" Properties=species:S:1:id:I:1:pos:R:3:velo:R:3:radius:R:1 Time=0\n"
+        )
+    };
+    let disk = |x: &str, r: &str| format!("X 0 {x} 0.01 0 0.1 0 0 {r}\n");
+    let cases = [
+        ("radius0", header("0.1", 1) + &disk("0.01", "0"), "radius 0"),
+        (
+            "nanbox",
+            header("nan", 1) + &disk("0.01", "0.001"),
+            "box side NaN",
+        ),
+        (
+            "nanpos",
+            header("0.1", 1) + &disk("nan", "0.001"),
+            "position NaN",
+        ),
+        (
+            "count",
+            header("0.1", 2) + &disk("0.01", "0.001"),
+            "no complete extended-XYZ frame",
+        ),
+    ];
+    for (name, text, says) in cases {
+        let xyz = dir.join(format!("{name}.xyz"));
+        std::fs::write(&xyz, text).unwrap();
+        let png = dir.join(format!("{name}.png"));
+        let o = granular_gas(&[
+            "snapshot",
+            "--from",
+            xyz.to_str().unwrap(),
+            "--color",
+            "structure",
+            "--out",
+            png.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{name}: {}", err(&o));
+        assert!(err(&o).contains(says), "{name}: {}", err(&o));
+        assert!(
+            err(&o).contains(&format!("{name}.xyz")),
+            "{name}: {}",
+            err(&o)
+        );
+        assert!(!png.exists(), "{name}: a picture was written");
+    }
+}

@@ -301,10 +301,19 @@ fn parse_frame(
         .map(|v| v.parse::<f64>())
         .collect::<Result<_, _>>()
         .map_err(|e| bad(first_line + 1, format!("Lattice: {e}")))?;
-    if cell.len() != 9 || cell[0] <= 0.0 || (cell[0] - cell[4]).abs() > 1e-12 * cell[0] {
+    if cell.len() != 9 || (cell[0] - cell[4]).abs() > 1e-12 * cell[0] {
         return Err(bad(first_line + 1, "Lattice must be a square box".into()));
     }
+    if !(cell[0].is_finite() && cell[0] > 0.0) {
+        return Err(bad(
+            first_line + 1,
+            format!("box side {} is not in (0, ∞)", cell[0]),
+        ));
+    }
     let time = global(comment, "Time").unwrap_or(0.0);
+    if !time.is_finite() {
+        return Err(bad(first_line + 1, format!("Time = {time} is not finite")));
+    }
     let mut positions = Vec::with_capacity(n);
     let mut velocities = Vec::with_capacity(n);
     let mut radius = None;
@@ -316,9 +325,36 @@ fn parse_frame(
             return Err(bad(no, format!("expected 9 columns, found {}", f.len())));
         }
         let num = |s: &str| s.parse::<f64>().map_err(|e| bad(no, format!("{s:?}: {e}")));
-        positions.push([num(f[2])?, num(f[3])?]);
-        velocities.push([num(f[5])?, num(f[6])?]);
-        radius.get_or_insert(num(f[8])?);
+        let finite = |s: &str, what: &str| {
+            let v = num(s)?;
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(bad(no, format!("{what} {v} is not finite")))
+            }
+        };
+        positions.push([finite(f[2], "position")?, finite(f[3], "position")?]);
+        velocities.push([finite(f[5], "velocity")?, finite(f[6], "velocity")?]);
+        let r = num(f[8])?;
+        if !(r.is_finite() && r > 0.0 && r < cell[0] / 2.0) {
+            return Err(bad(
+                no,
+                format!(
+                    "radius {r} is not in (0, half the box side = {})",
+                    cell[0] / 2.0
+                ),
+            ));
+        }
+        radius.get_or_insert(r);
+    }
+    if positions.is_empty() || positions.len() != n {
+        return Err(bad(
+            first_line,
+            format!(
+                "the frame holds {} disks where its count says {n} (at least 1)",
+                positions.len()
+            ),
+        ));
     }
     Ok(GasState {
         side: cell[0],

@@ -89,10 +89,11 @@ impl std::str::FromStr for Equilibration {
     }
 }
 
-/// The most trace samples a run that extends until steady may reach
-/// (`t_max / sample`): each costs a trace row and a window sample (about
-/// 100 bytes).
-pub const MAX_EXTENDED_SAMPLES: f64 = 1e7;
+/// The most trace samples a run may hold (`t_end / sample`, or
+/// `t_max / sample` for a run that extends until steady): each costs a
+/// trace row and a window sample (about 100 bytes), so the bound keeps a
+/// run's samples near 1 GB. Checked before anything is built.
+pub const MAX_SAMPLES: f64 = 1e7;
 
 /// All parameters of one run. Times in s, lengths in m, speeds in m/s,
 /// rates in s⁻¹, mass in kg; temperatures in the paper's units `T = E/(N m v_r²)`.
@@ -298,6 +299,18 @@ impl Params {
                 format!("(0, t_end = {}]", self.t_end),
             ));
         }
+        if self.t_end / self.sample_interval() > MAX_SAMPLES {
+            return Err(ParamError {
+                flag: "--sample",
+                what: "trace interval",
+                value: self.sample_interval().to_string(),
+                allowed: format!(
+                    "at least t_end / {MAX_SAMPLES:e} = {:e} s (at most {MAX_SAMPLES:e} trace samples, about 100 bytes each)",
+                    self.t_end / MAX_SAMPLES
+                ),
+                note: Some("a longer --sample or a shorter --t-end".into()),
+            });
+        }
         if let Some(tr) = self.transient
             && !(tr.is_finite() && tr >= 0.0 && tr < self.t_end)
         {
@@ -319,14 +332,14 @@ impl Params {
             ));
         }
         if let Some(t) = self.t_max
-            && t / self.sample_interval() > MAX_EXTENDED_SAMPLES
+            && t / self.sample_interval() > MAX_SAMPLES
         {
             return Err(ParamError {
                 flag: "--t-max",
                 what: "cap of the run's extension",
                 value: t.to_string(),
                 allowed: format!(
-                    "at most {MAX_EXTENDED_SAMPLES:e} trace samples of {} s",
+                    "at most {MAX_SAMPLES:e} trace samples of {} s",
                     self.sample_interval()
                 ),
                 note: Some("a longer --sample allows a longer cap".into()),
