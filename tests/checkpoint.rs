@@ -232,6 +232,33 @@ fn bad_checkpoints_and_contradicting_flags_are_refused_and_change_nothing() {
     assert!(err.contains("--r 0.5") && err.contains("0.9"), "{err}");
     assert!(!dump.exists());
     assert_eq!(std::fs::read(&ckpt).unwrap(), good);
+    // a --trajectory that is some other text is refused and left whole
+    let notes = dir.join("notes.txt");
+    let text = b"my notes on the run\nnothing here is a frame\n".to_vec();
+    std::fs::write(&notes, &text).unwrap();
+    let o = granular_gas(&[
+        "run",
+        "--resume",
+        s(&ckpt),
+        "--trajectory",
+        s(&notes),
+        "--every",
+        "0.5",
+        "--dump",
+        s(&dump),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("notes.txt") && err.contains("no extended-XYZ frame"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read(&notes).unwrap(),
+        text,
+        "the notes were changed"
+    );
+    assert!(!dump.exists());
     // the same preset and overrides as the checkpoint's run: no contradiction
     let o = granular_gas(&[
         "run",

@@ -71,6 +71,17 @@ impl TrajectoryWriter {
             keep = frame.end;
             frames += 1;
         }
+        // a file with text and no frame at all is not this run's
+        // trajectory: refused, never cut to nothing
+        if frames == 0 && scan(&text).is_empty() && !text.trim().is_empty() {
+            return Err(FileError::Format {
+                path: path.to_path_buf(),
+                line: 1,
+                reason: "holds no extended-XYZ frame: not a trajectory to go on with \
+                         (left as it is; name another --trajectory file)"
+                    .into(),
+            });
+        }
         let file = OpenOptions::new().write(true).open(path).map_err(io)?;
         file.set_len(keep as u64).map_err(io)?;
         let mut w = TrajectoryWriter {
