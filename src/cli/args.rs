@@ -64,7 +64,7 @@ pub struct SimArgs {
     /// Simulated time after switch-on, s [default: 10, or the preset's]
     #[arg(long = "t-end", value_name = "SECONDS")]
     pub t_end: Option<f64>,
-    /// Interval of the temperature trace, s [default: t_end/1000]
+    /// Interval of the temperature trace, s; at most 1e7 samples (t_end/sample, or t_max/sample), about 100 bytes each [default: t_end/1000]
     #[arg(long, value_name = "SECONDS")]
     pub sample: Option<f64>,
     /// Start of the steady-state averages, s after switch-on [default: 5 mean-field relaxation times, at most t_end/2]
