@@ -247,3 +247,60 @@ fn a_damaged_trajectory_frame_is_refused_with_its_line_and_value() {
         assert!(!png.exists(), "{name}: a picture was written");
     }
 }
+
+/// A trajectory damaged in its middle is refused with the line where the
+/// reading stops; one torn last frame (what a killed run leaves) is not
+/// damage: the frames before it are read.
+#[test]
+fn a_trajectory_damaged_in_the_middle_is_refused_a_torn_end_is_not() {
+    let dir = scratch("middle");
+    let xyz = dir.join("t.xyz");
+    let o = granular_gas(&[
+        "run",
+        "--preset",
+        "fig3",
+        "--n",
+        "100",
+        "--t-end",
+        "1",
+        "--trajectory",
+        xyz.to_str().unwrap(),
+        "--every",
+        "0.25",
+    ]);
+    assert!(o.status.success(), "{}", err(&o));
+    let text = std::fs::read_to_string(&xyz).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    // frames of 102 lines (count, comment, 100 disks): drop a disk of the
+    // second frame
+    assert_eq!(lines.len() % 102, 0, "{} lines", lines.len());
+    let mut damaged: Vec<&str> = lines.clone();
+    damaged.remove(102 + 2 + 50);
+    let bad = dir.join("bad.xyz");
+    std::fs::write(&bad, damaged.join("\n") + "\n").unwrap();
+    let png = dir.join("a.png");
+    let snapshot = |from: &std::path::Path, frame: &str| {
+        granular_gas(&[
+            "snapshot",
+            "--from",
+            from.to_str().unwrap(),
+            "--frame",
+            frame,
+            "--out",
+            png.to_str().unwrap(),
+        ])
+    };
+    let o = snapshot(&bad, "0");
+    assert_eq!(o.status.code(), Some(2), "{}", err(&o));
+    assert!(
+        err(&o).contains("damaged") && err(&o).contains("bad.xyz, line"),
+        "{}",
+        err(&o)
+    );
+    assert!(!png.exists());
+    // a torn end: the last frame cut in the middle of a line
+    let torn = dir.join("torn.xyz");
+    std::fs::write(&torn, &text[..text.len() - 500]).unwrap();
+    let o = snapshot(&torn, "0");
+    assert!(o.status.success(), "{}", err(&o));
+}

@@ -217,6 +217,36 @@ fn scan(text: &str) -> Vec<Located> {
     out
 }
 
+/// Refuses a file whose complete frames `frames` stop before its end for
+/// any reason but one torn last frame (what a killed run leaves): a damaged
+/// frame with frames after it, or text that is no frame, is named with its
+/// line rather than read around in silence.
+fn damaged_middle(path: &Path, text: &str, frames: &[Located]) -> Result<(), FileError> {
+    let end = frames.last().map_or(0, |f| f.end);
+    let rest = &text[end..];
+    let headers = rest.matches("Lattice=").count();
+    let starts_a_frame = rest
+        .lines()
+        .next()
+        .is_some_and(|l| l.trim().parse::<usize>().is_ok());
+    if headers > 1 || (!rest.trim().is_empty() && !starts_a_frame) {
+        return Err(FileError::Format {
+            path: path.to_path_buf(),
+            line: text[..end].lines().count() + 1,
+            reason: format!(
+                "after {} complete frames the text is not a frame{}; the file is damaged here",
+                frames.len(),
+                if headers > 1 {
+                    format!(" and {} frame headers follow", headers)
+                } else {
+                    String::new()
+                }
+            ),
+        });
+    }
+    Ok(())
+}
+
 /// The value of `key=` in an extended-XYZ comment line.
 fn global(comment: &str, key: &str) -> Option<f64> {
     comment
@@ -240,6 +270,7 @@ pub fn read_frame(path: &Path, k: Option<usize>) -> Result<GasState, FileError> 
     if frames.is_empty() {
         return Err(bad(1, "no complete extended-XYZ frame".into()));
     }
+    damaged_middle(path, &text, &frames)?;
     let index = k.unwrap_or(frames.len() - 1);
     if index >= frames.len() {
         return Err(bad(
@@ -273,6 +304,7 @@ pub fn each_frame<E: From<FileError>>(
         }
         .into());
     }
+    damaged_middle(path, &text, &frames)?;
     for k in 0..frames.len() {
         each(k, frames.len(), parse_frame(path, &text, &frames, k)?)?;
     }
