@@ -353,7 +353,14 @@ fn parse_frame(
             format!("box side {} is not in (0, ∞)", cell[0]),
         ));
     }
-    let time = global(comment, "Time").unwrap_or(0.0);
+    let time = match global(comment, "Time") {
+        Some(t) => t,
+        // a Time= that does not parse is damage, not a missing value
+        None if comment.split_whitespace().any(|kv| kv.starts_with("Time=")) => {
+            return Err(bad(first_line + 1, "Time= holds no number".into()));
+        }
+        None => 0.0,
+    };
     if !time.is_finite() {
         return Err(bad(first_line + 1, format!("Time = {time} is not finite")));
     }
