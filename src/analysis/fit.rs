@@ -15,6 +15,13 @@
 /// stretched exponential that fits.
 pub const ALPHA_SEARCH: (f64, f64) = (0.2, 5.0);
 
+/// Whether a fitted α lies at an end of [`ALPHA_SEARCH`] (within 10⁻⁶):
+/// the fit found no α inside the range, and its value is no measurement.
+pub fn at_search_bound(alpha: f64) -> bool {
+    let (lo, hi) = ALPHA_SEARCH;
+    alpha <= lo + 1e-6 || alpha >= hi - 1e-6
+}
+
 /// How bins are weighed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Weighting {

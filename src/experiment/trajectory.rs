@@ -64,7 +64,8 @@ impl TrajectoryWriter {
         let text = std::fs::read_to_string(path).map_err(io)?;
         let mut keep = 0usize;
         let mut frames = 0usize;
-        for frame in scan(&text) {
+        let all = scan(&text);
+        for frame in &all {
             if frame.time > t * (1.0 + 1e-12) {
                 break;
             }
@@ -73,7 +74,7 @@ impl TrajectoryWriter {
         }
         // a file with text and no frame at all is not this run's
         // trajectory: refused, never cut to nothing
-        if frames == 0 && scan(&text).is_empty() && !text.trim().is_empty() {
+        if all.is_empty() && !text.trim().is_empty() {
             return Err(FileError::Format {
                 path: path.to_path_buf(),
                 line: 1,

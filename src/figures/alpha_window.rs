@@ -20,8 +20,6 @@ use crate::physics::Params;
 pub const T_END: f64 = 100.0;
 /// The restitution (the paper's quoted point at N = 11025).
 pub const R: f64 = 0.95;
-/// The lower end of the fit's search for α.
-const ALPHA_SEARCH_LOW: f64 = crate::analysis::fit::ALPHA_SEARCH.0;
 
 // The windows are pooled in the layout of the figures' distributions.
 const _: () = assert!(timeline::BINS == super::distribution::BINS);
@@ -78,7 +76,7 @@ impl Figure for AlphaWindow {
                 let mid = 0.5 * (t[0] + t[1]);
                 // The fit searches α in [0.2, 5]: at its end no stretched
                 // exponential fits the core (a cold cluster's peak).
-                let at_bound = fit.alpha.0 <= ALPHA_SEARCH_LOW + 1e-6;
+                let at_bound = crate::analysis::fit::at_search_bound(fit.alpha.0);
                 let _ = writeln!(
                     csv,
                     "{},{},{},{},{},{at_bound},{cm},{ce}",

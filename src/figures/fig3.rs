@@ -14,7 +14,7 @@ use super::ensemble::{RunRecord, Steadiness};
 use super::plan::{Budget, Point, base, point, steady_run};
 use super::plot::{COLORS, Chart, Fill, Marker, Panel, Series, grade_legend};
 use super::{Curves, Figure, Reduced};
-use crate::analysis::fit::ALPHA_SEARCH;
+use crate::analysis::fit::at_search_bound;
 use crate::physics::Params;
 
 /// The paper's α at δ = 1 (text of Fig. 3): `(r, α, error)`, 1.05(9) at
@@ -78,13 +78,6 @@ impl Figure for Fig3 {
             }],
         })
     }
-}
-
-/// Whether a fitted α lies at an end of the fit's search range (no
-/// minimum found inside it).
-pub(super) fn at_search_bound(alpha: f64) -> bool {
-    let (lo, hi) = ALPHA_SEARCH;
-    (alpha - lo).abs() < 1e-6 * lo || (alpha - hi).abs() < 1e-6 * hi
 }
 
 /// The paper's marker for a gas of `n` disks: triangles at N = 1089,

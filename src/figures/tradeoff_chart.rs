@@ -194,21 +194,20 @@ fn draw_panel(
         .map(|&(x, y)| (x - 7, y - 7, x + 7, y + 7))
         .collect();
     let (bx, by) = area.get_base_pixel();
+    let (ax, ay) = c.plotting_area().get_base_pixel();
+    let (aw, ah) = c.plotting_area().dim_in_pixel();
+    let fits = |b: (i32, i32, i32, i32)| {
+        b.0 >= ax && b.1 >= ay && b.2 <= ax + aw as i32 && b.3 <= ay + ah as i32
+    };
+    let overlaps = |a: (i32, i32, i32, i32), b: &(i32, i32, i32, i32)| {
+        a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3
+    };
     for p in &front {
         let text = short_setting(&s.rows[p.2]);
         let (tw, th) = area
             .estimate_text_size(&text, &font)
             .map_or((7 * text.len() as i32, 12), |d| (d.0 as i32, d.1 as i32));
         let (px, py) = c.backend_coord(&(p.0, p.1));
-        let plot = c.plotting_area();
-        let (ax, ay) = plot.get_base_pixel();
-        let (aw, ah) = plot.dim_in_pixel();
-        let fits = |b: (i32, i32, i32, i32)| {
-            b.0 >= ax && b.1 >= ay && b.2 <= ax + aw as i32 && b.3 <= ay + ah as i32
-        };
-        let overlaps = |a: (i32, i32, i32, i32), b: &(i32, i32, i32, i32)| {
-            a.0 < b.2 && b.0 < a.2 && a.1 < b.3 && b.1 < a.3
-        };
         let offsets = (1..=4).flat_map(|k| {
             let d = 8 * k;
             [
