@@ -57,6 +57,9 @@ fn synthetic(alpha_true: f64, b: f64, samples: usize, seed: u64, lim: f64) -> Ru
         collisions: 0,
         collision_frequency: None,
         timeline: None,
+        runaway_at_s: None,
+        heating_factor: Vec::new(),
+        loss_factor: Vec::new(),
     }
 }
 

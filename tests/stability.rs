@@ -104,6 +104,58 @@ fn runaway_heating_is_stopped_at_and_beyond_delta_three_halves() {
     }
 }
 
+/// Beyond δ = 3/2, followed on purpose (`experiment::runaway`): a gas
+/// started above Eq. (3)'s unstable fixed point passes the runaway limit,
+/// and no later than Eq. (3) with the paper's closure says. That bound is
+/// independent of the simulation: for δ ≥ 1, Jensen's inequality gives
+/// `<|v|^{2δ}> ≥ <|v|²>^δ`, so the closure's heating `H_dr T^δ` is the
+/// least the gas can get; a gas dissipating as Eq. (3) says (its loss
+/// factor is within 10-30% of 1, docs/results.md) heats at least as fast.
+/// The heating factor measured on the way is at least 1 at every sample.
+#[test]
+fn driving_beyond_three_halves_runs_away_no_later_than_eq3_with_the_closure() {
+    use granular_gas::experiment::runaway::{Ending, run_runaway};
+    let base = Params {
+        f_dr: 1000.0,
+        t_end: 2.0,
+        sample: Some(1e-3),
+        ..preset("fig3")
+    };
+    let mf = base.mean_field();
+    let loss = mf.g_r * mf.a;
+    for (delta, h_dr, t0) in [(1.5, 1.1 * loss, 0.01), (2.0, 10.0 * loss, 0.02)] {
+        let p = Params {
+            delta,
+            h_dr,
+            t0: Some(t0),
+            ..base.clone()
+        };
+        let out = run_runaway(&p).unwrap();
+        let eq3 = p.mean_field();
+        let to_limit = eq3.blow_up_time(t0).unwrap() - eq3.blow_up_time(1e4 * t0).unwrap();
+        match out.ending {
+            Ending::RunawayLimit { time, temperature } => {
+                assert!(temperature > 1e4 * t0 * 0.999, "{temperature}");
+                assert!(
+                    time < to_limit,
+                    "δ = {delta}: ran away at {time} s, Eq. 3 with the closure at {to_limit} s"
+                );
+            }
+            Ending::End => panic!("δ = {delta}: no runaway within 2 s"),
+        }
+        assert!(out.heating_factor.iter().all(|&c| c >= 1.0 - 1e-12));
+        // the start is an equilibrated elastic gas: a Maxwellian, whose
+        // factor is Γ(1 + δ) (sampling error 5-7% with 1089 disks)
+        let maxwellian = libm::tgamma(1.0 + delta);
+        assert!(
+            (out.heating_factor[0] / maxwellian - 1.0).abs() < 0.2,
+            "{} against Γ(1 + δ) = {maxwellian}",
+            out.heating_factor[0]
+        );
+        assert_eq!(out.heating_factor.len(), out.trace.len() - 1);
+    }
+}
+
 #[test]
 fn kicks_far_rarer_than_collisions_follow_the_kicked_mean_field_orbit() {
     // delta = 0, f_dr = 2/s against omega ~ 300/s: each kick adds

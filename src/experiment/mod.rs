@@ -8,6 +8,7 @@ pub mod dynamics;
 pub mod files;
 pub mod report;
 pub mod run;
+pub mod runaway;
 pub mod soft_run;
 pub mod timeline;
 pub mod tradeoff;

@@ -350,6 +350,22 @@ impl RunState<Simulation> {
         let (sim, start) = initial_simulation(&params)?;
         Self::start_with(params, start, sim, started, progress)
     }
+
+    /// As [`RunState::start`], for driving with δ ≥ 3/2 too, which has no
+    /// steady state: the run follows the runaway itself (it ends where
+    /// the temperature passes the runaway limit, [`EngineError::RunawayHeating`],
+    /// or at `t_end`). `experiment::runaway` drives it.
+    pub fn start_unstable(
+        params: &Params,
+        progress: &mut dyn FnMut(Progress),
+    ) -> Result<Self, RunError> {
+        let started = Instant::now();
+        params.validate()?;
+        let params = resolved(params);
+        let (mut sim, start) = initial_simulation(&params)?;
+        sim.allow_unstable_driving();
+        Self::start_with(params, start, sim, started, progress)
+    }
 }
 
 impl<D: Dynamics> RunState<D> {

@@ -14,6 +14,7 @@ use serde::{Deserialize, Serialize};
 use super::plan::Unit;
 use crate::experiment::files::{self, FileError};
 use crate::experiment::run::{RunError, RunState};
+use crate::experiment::runaway::{Ending, run_runaway};
 use crate::experiment::timeline::{Timeline, TimelineRecord};
 
 /// What one run contributes to the figures.
@@ -76,6 +77,18 @@ pub struct RunRecord {
     /// written before it existed).
     #[serde(default)]
     pub timeline: Option<TimelineRecord>,
+    /// Where a run without a stable state (δ ≥ 3/2) passed the runaway
+    /// limit, s (None: it reached its `t_end`, or it has a steady state).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub runaway_at_s: Option<f64>,
+    /// A run without a stable state: `<|v|^{2δ}> / <|v|²>^δ` at each point
+    /// of `trace` but where it ran away (empty otherwise).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub heating_factor: Vec<f64>,
+    /// The same: the collisions' dissipation over `G_r A T^{3/2}` (NaN,
+    /// written null, at t = 0).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub loss_factor: Vec<Option<f64>>,
 }
 
 /// How steady a point's runs were: how many passed their stationarity
@@ -157,8 +170,12 @@ pub fn record_path(dir: &Path, u: &Unit) -> PathBuf {
         .join(format!("run-{:04}.json", u.replica))
 }
 
-/// Runs `u` and returns its record.
+/// Runs `u` and returns its record: a steady-state run through the
+/// protocol, or a run without a stable state (δ ≥ 3/2) until it runs away.
 pub fn run_unit(u: &Unit) -> Result<RunRecord, RunError> {
+    if u.params.is_runaway_driving() {
+        return run_runaway_unit(u);
+    }
     let mut state = RunState::start(&u.params, &mut |_| {})?;
     let mut timeline = Timeline::new(&state.params);
     state.drive(&mut [&mut timeline], &mut |_| {})?;
@@ -205,6 +222,56 @@ pub fn run_unit(u: &Unit) -> Result<RunRecord, RunError> {
         collisions: r.collisions,
         collision_frequency: r.omega_measured,
         timeline: Some(timeline.finish()),
+        runaway_at_s: None,
+        heating_factor: Vec::new(),
+        loss_factor: Vec::new(),
+    })
+}
+
+/// Runs `u`, whose driving has no stable state, until the runaway limit
+/// or its `t_end`: a record of its whole `(t, T)` trace (every sample, so
+/// that the runs of a point share their times, and where it ran away).
+fn run_runaway_unit(u: &Unit) -> Result<RunRecord, RunError> {
+    let out = run_runaway(&u.params)?;
+    let runaway_at_s = match out.ending {
+        Ending::RunawayLimit { time, .. } => Some(time),
+        Ending::End => None,
+    };
+    let trace: Vec<[f64; 2]> = out
+        .trace
+        .iter()
+        .map(|&(t, temperature)| [t, temperature])
+        .collect();
+    Ok(RunRecord {
+        key: u.key.clone(),
+        replica: u.replica,
+        seed: u.params.seed,
+        t_eq: None,
+        t_eq_err: None,
+        stationary: None,
+        t_end_s: Some(out.trace.last().map_or(0.0, |q| q.0)),
+        transient_s: None,
+        tau_int_s: None,
+        capped: false,
+        t_mf: None,
+        var_vx: None,
+        kurtosis: None,
+        hist_lo: 0.0,
+        hist_hi: 0.0,
+        hist: Vec::new(),
+        trace,
+        tc_fraction: 0.0,
+        wall_s: out.wall_s,
+        collisions: out.collisions,
+        collision_frequency: None,
+        timeline: None,
+        runaway_at_s,
+        heating_factor: out.heating_factor,
+        loss_factor: out
+            .loss_factor
+            .iter()
+            .map(|&v| v.is_finite().then_some(v))
+            .collect(),
     })
 }
 

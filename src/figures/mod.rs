@@ -20,6 +20,7 @@ pub mod output;
 pub mod plan;
 pub mod plot;
 pub mod relaxation;
+pub mod runaway;
 pub mod states;
 pub mod tradeoff_chart;
 
@@ -73,7 +74,7 @@ impl<K: PartialEq, P> Default for Curves<K, P> {
 }
 
 /// The figures, in the order they are made.
-pub const FIGURES: [&dyn Figure; 11] = [
+pub const FIGURES: [&dyn Figure; 12] = [
     &fig2::Fig2,
     &fig3::Fig3,
     &fig3_inset::Fig3Inset,
@@ -85,6 +86,7 @@ pub const FIGURES: [&dyn Figure; 11] = [
     &cluster_lifetime::ClusterLifetime,
     &cluster_shape::ClusterShape,
     &states::States,
+    &runaway::Runaway,
 ];
 
 /// The figure called `name`.

@@ -25,8 +25,8 @@ pub fn states() -> Vec<(&'static str, Params)> {
             Params {
                 r: 0.999,
                 delta: 1.0,
-                t_end: 20.0,
-                transient: Some(10.0),
+                t_end: 100.0,
+                transient: Some(40.0),
                 ..base(11025)
             },
         ),

@@ -160,6 +160,11 @@ pub struct Simulation {
     storage: Vec<u32>,
     /// Collision count at which the storage is put in cell order again.
     reorder_at: u64,
+    /// Whether driving with δ ≥ 3/2 (no stable state) is processed rather
+    /// than refused: set only to measure the runaway itself (not part of
+    /// the state: a checkpoint of it is never written).
+    #[serde(skip)]
+    unstable_driving_allowed: bool,
     /// Working space of the predictions (not part of the state).
     #[serde(skip)]
     scratch: Box<Scratch>,
@@ -193,6 +198,14 @@ impl Simulation {
         self.set_tc_duration(settings.t_c);
         self.set_driving(settings.driving);
         self.runaway_limit = settings.runaway_limit;
+    }
+
+    /// Processes driving with δ ≥ 3/2, which [`Simulation::advance_to`]
+    /// otherwise refuses ([`EngineError::UnstableDriving`]): Eq. (3) has no
+    /// stable state there, and a run heats until the runaway limit stops
+    /// it or cools. For measuring that runaway, nothing else.
+    pub fn allow_unstable_driving(&mut self) {
+        self.unstable_driving_allowed = true;
     }
 
     /// The settings in force.
@@ -266,6 +279,7 @@ impl Simulation {
     pub fn advance_to(&mut self, t_stop: f64) -> Result<(), EngineError> {
         if let Some(d) = self.driving
             && d.delta >= 1.5
+            && !self.unstable_driving_allowed
         {
             return Err(EngineError::UnstableDriving { delta: d.delta });
         }

@@ -112,6 +112,53 @@ impl MeanField {
             .map(|t| (1.5 - self.delta) * self.g_r * self.a * t.sqrt())
     }
 
+    /// The same with the heating `H_dr T^δ` multiplied by `factor`: the
+    /// mean-field heating evaluated for a velocity distribution other than
+    /// the paper's closure `<c^{2δ}> = <c²>^δ` (for a Maxwellian, `factor`
+    /// is [`maxwellian_heating_factor`]).
+    pub fn with_heating_factor(&self, factor: f64) -> MeanField {
+        MeanField {
+            h_dr: self.h_dr * factor,
+            ..*self
+        }
+    }
+
+    /// The unstable fixed point of Eq. (3) for δ > 3/2,
+    /// `T* = (G_r A / H_dr)^{2/(2δ-3)}` (the same expression as Eq. 4): above
+    /// it the gas heats without bound, below it cools. `None` where δ ≤ 3/2
+    /// or driving or dissipation is off.
+    pub fn unstable_temperature(&self) -> Option<f64> {
+        (self.delta > 1.5 && self.h_dr > 0.0 && self.a > 0.0)
+            .then(|| (self.g_r * self.a / self.h_dr).powf(2.0 / (2.0 * self.delta - 3.0)))
+    }
+
+    /// The time Eq. (3) takes from `T(0) = t0` to an infinite temperature,
+    /// s, `t_b = ∫_{t0}^∞ dT / (dT/dt)`; `None` where it never diverges
+    /// (δ ≤ 1, or the heating does not outgrow the loss from `t0` on).
+    /// Integrated in `ln T` by adaptive Simpson quadrature (relative
+    /// tolerance 1e-10) up to `T = t0 e^{40/(δ-1)}`, the rest from the
+    /// heating alone (`T^{1-δ} / ((δ-1) H_dr)`).
+    pub fn blow_up_time(&self, t0: f64) -> Option<f64> {
+        let grows_for_ever = self.delta > 1.0
+            && self.h_dr > 0.0
+            && t0 > 0.0
+            && self.rate(t0) > 0.0
+            && (self.a <= 0.0 || self.delta >= 1.5);
+        if !grows_for_ever {
+            return None;
+        }
+        // dt per unit ln T
+        let f = |y: f64| {
+            let t = t0 * y.exp();
+            t / self.rate(t)
+        };
+        let end = 40.0 / (self.delta - 1.0);
+        let body = adaptive_simpson(&f, 0.0, end, 1e-10 * f(0.0).abs().max(1e-300), 50);
+        let t_end = t0 * end.exp();
+        let tail = t_end.powf(1.0 - self.delta) / ((self.delta - 1.0) * self.h_dr);
+        Some(body + tail)
+    }
+
     /// Haff's law for the freely cooling gas (`H_dr = 0`):
     /// `T(t) = T0 / (1 + t/τ)²` with `1/τ = G_r A sqrt(T0) / 2`.
     pub fn haff_temperature(&self, t0: f64, t: f64) -> f64 {
@@ -162,6 +209,42 @@ impl MeanField {
     }
 }
 
+/// The factor `Γ(1 + δ)` by which a Maxwellian's heating
+/// `H_dr <(|v|/v_r)^{2δ}> / 2^δ` exceeds the paper's closure `H_dr T^δ`
+/// (1 at δ = 0 and 1; Γ(5/2) = 1.329 at δ = 3/2, 2 at δ = 2).
+pub fn maxwellian_heating_factor(delta: f64) -> f64 {
+    libm::tgamma(1.0 + delta)
+}
+
+/// `∫_a^b f` by adaptive Simpson quadrature to absolute tolerance `tol`,
+/// at most `depth` halvings.
+fn adaptive_simpson(f: &dyn Fn(f64) -> f64, a: f64, b: f64, tol: f64, depth: u32) -> f64 {
+    fn step(
+        f: &dyn Fn(f64) -> f64,
+        (a, fa): (f64, f64),
+        (m, fm): (f64, f64),
+        (b, fb): (f64, f64),
+        whole: f64,
+        tol: f64,
+        depth: u32,
+    ) -> f64 {
+        let (lm, rm) = (0.5 * (a + m), 0.5 * (m + b));
+        let (flm, frm) = (f(lm), f(rm));
+        let left = (m - a) / 6.0 * (fa + 4.0 * flm + fm);
+        let right = (b - m) / 6.0 * (fm + 4.0 * frm + fb);
+        let delta = left + right - whole;
+        if depth == 0 || delta.abs() <= 15.0 * tol {
+            return left + right + delta / 15.0;
+        }
+        step(f, (a, fa), (lm, flm), (m, fm), left, tol / 2.0, depth - 1)
+            + step(f, (m, fm), (rm, frm), (b, fb), right, tol / 2.0, depth - 1)
+    }
+    let m = 0.5 * (a + b);
+    let (fa, fm, fb) = (f(a), f(m), f(b));
+    let whole = (b - a) / 6.0 * (fa + 4.0 * fm + fb);
+    step(f, (a, fa), (m, fm), (b, fb), whole, tol, depth)
+}
+
 /// Tolerance of the integration of Eq. (3), on `ln T`.
 const ODE_TOLERANCE: f64 = 1e-10;
 /// `ln T` above which Eq. (3) has blown up (T > 1e300).
@@ -183,6 +266,55 @@ mod tests {
 
     fn paper(r: f64, delta: f64) -> MeanField {
         MeanField::new(0.34, 1e-3, 1.0, r, 1.0, delta)
+    }
+
+    #[test]
+    fn blow_up_times_match_the_closed_forms_of_eq3() {
+        // δ = 3/2: d(T^{-1/2})/dt = (G_r A - H)/2, so t_b = 2 / ((H - G_r A) √T0)
+        let mf = paper(0.9, 1.5);
+        let ga = mf.g_r * mf.a;
+        let heated = MeanField {
+            h_dr: 1.2 * ga,
+            ..mf
+        };
+        let t0: f64 = 0.01;
+        let exact = 2.0 / ((1.2 * ga - ga) * t0.sqrt());
+        let t_b = heated.blow_up_time(t0).unwrap();
+        assert!((t_b / exact - 1.0).abs() < 1e-8, "{t_b} against {exact}");
+        assert_eq!(
+            MeanField {
+                h_dr: 0.9 * ga,
+                ..mf
+            }
+            .blow_up_time(t0),
+            None
+        );
+        // δ = 2 from T0 above T* = (G_r A / H)²: with q = √(T*/T0),
+        // t_b = 2 (-ln(1 - q) - q) / (G_r A √T*)
+        let mf = MeanField {
+            h_dr: 10.0 * ga,
+            ..paper(0.9, 2.0)
+        };
+        let t_star = mf.unstable_temperature().unwrap();
+        assert!((t_star - 0.01).abs() < 1e-15);
+        for ratio in [1.1f64, 2.0, 50.0] {
+            let q = (1.0 / ratio).sqrt();
+            let exact = 2.0 * (-(1.0 - q).ln() - q) / (ga * t_star.sqrt());
+            let t_b = mf.blow_up_time(ratio * t_star).unwrap();
+            assert!(
+                (t_b / exact - 1.0).abs() < 1e-8,
+                "T0/T* = {ratio}: {t_b} against {exact}"
+            );
+        }
+        assert_eq!(mf.blow_up_time(0.5 * t_star), None);
+        // and the Maxwellian's heating, twice the closure's at δ = 2,
+        // halves T*^(1/2): T*/2 is above its T* = T*/4
+        assert_eq!(maxwellian_heating_factor(2.0), 2.0);
+        let maxwell = mf.with_heating_factor(2.0);
+        assert!((maxwell.unstable_temperature().unwrap() - t_star / 4.0).abs() < 1e-15);
+        assert!(maxwell.blow_up_time(0.5 * t_star).is_some());
+        // δ < 3/2 with dissipation settles instead
+        assert_eq!(paper(0.9, 1.2).blow_up_time(1e-6), None);
     }
 
     #[test]

@@ -123,6 +123,7 @@ impl Simulation {
             kick_buffer: Vec::new(),
             identity: (0..n as u32).collect(),
             storage: (0..n as u32).collect(),
+            unstable_driving_allowed: false,
             reorder_at: if n >= REORDER_MIN_DISKS {
                 REORDER_COLLISIONS_PER_DISK * n as u64
             } else {
