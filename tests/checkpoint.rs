@@ -191,6 +191,15 @@ fn bad_checkpoints_and_contradicting_flags_are_refused_and_change_nothing() {
 
     let mut version = good.clone();
     version[8..12].copy_from_slice(&99u32.to_le_bytes());
+    // forged: decoded, changed, encoded again with a right checksum
+    let forged = |change: &dyn Fn(&mut RunState)| {
+        let mut state = checkpoint::decode(&good, Path::new("good")).unwrap();
+        change(&mut state);
+        checkpoint::encode(&state)
+    };
+    let restitution = forged(&|st| st.params.r = 1.5);
+    let runaway = forged(&|st| st.params.delta = 2.0);
+    let fewer = forged(&|st| st.params.n = 1000);
     let mut corrupt = good.clone();
     let k = good.len() / 2;
     corrupt[k] ^= 0x40;
@@ -202,6 +211,13 @@ fn bad_checkpoints_and_contradicting_flags_are_refused_and_change_nothing() {
             "truncated",
         ),
         ("corrupt.ckpt", corrupt, "corrupted"),
+        (
+            "restitution.ckpt",
+            restitution,
+            "not one a run makes: its parameters: restitution r (--r) = 1.5 is outside",
+        ),
+        ("runaway.ckpt", runaway, "delta = 2 is at or above 3/2"),
+        ("fewer.ckpt", fewer, "is not the one of its parameters"),
         (
             "other.ckpt",
             b"x,y,vx,vy\n1,2,3,4\n".to_vec(),

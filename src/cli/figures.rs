@@ -19,7 +19,7 @@ pub struct FiguresArgs {
     #[arg(long, value_name = "DIR")]
     out: PathBuf,
     /// Make only this figure (fig2, fig3, fig3-inset, alpha-r02, relaxation, nu-scaling,
-    /// alpha-window, alpha-range, cluster-lifetime, cluster-shape, states, runaway)
+    /// alpha-window, alpha-range, cluster-lifetime, cluster-shape, states, runaway, v-floor)
     #[arg(long, value_name = "NAME")]
     only: Option<String>,
     /// Runs per point (default: 8 at N = 1089 and 2 at N = 11025, each steady-state run extending

@@ -75,6 +75,15 @@ pub enum CheckpointError {
         /// CRC-32 stored in the header.
         expected: u32,
     },
+    /// The payload decodes to a state no run makes (another build's
+    /// file, or one edited with its checksum redone).
+    #[error("{path}: the checkpoint's state is not one a run makes: {reason}")]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// The rule it breaks, with the value.
+        reason: String,
+    },
     /// The payload does not decode (a bug, or a file forged with a right checksum).
     #[error("{path}: checkpoint payload does not decode: {reason}")]
     Decode {
@@ -137,10 +146,15 @@ pub fn decode(bytes: &[u8], path: &Path) -> Result<RunState, CheckpointError> {
             expected: stored,
         });
     }
-    postcard::from_bytes(payload).map_err(|e| CheckpointError::Decode {
+    let state: RunState = postcard::from_bytes(payload).map_err(|e| CheckpointError::Decode {
         path: path_buf(),
         reason: e.to_string(),
-    })
+    })?;
+    state.check().map_err(|reason| CheckpointError::Invalid {
+        path: path_buf(),
+        reason,
+    })?;
+    Ok(state)
 }
 
 /// Writes a checkpoint of `state` to `path` atomically.

@@ -351,6 +351,56 @@ impl RunState<Simulation> {
         Self::start_with(params, start, sim, started, progress)
     }
 
+    /// Checks a state read from a file (a checkpoint) before anything
+    /// runs on it: its parameters by the rules of the command line
+    /// ([`Params::validate`], and no driving without a stable state), the
+    /// gas built for them (geometry, number of disks), the engine's own
+    /// state ([`Simulation::check_state`]), and the run's schedule (sample
+    /// times finite and increasing, the next one not past the last, a
+    /// trace begun). The message names the value and the rule.
+    pub fn check(&self) -> Result<(), String> {
+        let p = &self.params;
+        p.validate().map_err(|e| format!("its parameters: {e}"))?;
+        if p.is_runaway_driving() {
+            return Err(format!(
+                "its driving exponent delta = {} is at or above 3/2 (no steady state)",
+                p.delta
+            ));
+        }
+        let (g, want) = (self.sim.geometry(), p.geometry());
+        if g != want || self.sim.len() != p.n {
+            return Err(format!(
+                "its gas ({} disks, box {} m, radius {} m) is not the one of its parameters                  ({} disks, box {} m, radius {} m)",
+                self.sim.len(),
+                g.side,
+                g.radius,
+                p.n,
+                want.side,
+                want.radius
+            ));
+        }
+        self.sim.check_state()?;
+        let increasing = self.times.windows(2).all(|w| w[0] < w[1]);
+        if !self.times.iter().all(|t| t.is_finite() && *t > 0.0) || !increasing {
+            return Err("its sample times are not finite, positive and increasing".into());
+        }
+        if self.next > self.times.len() || self.trace.is_empty() {
+            return Err(format!(
+                "its next sample {} is past its {} sample times, or its trace is empty",
+                self.next,
+                self.times.len()
+            ));
+        }
+        if self.ode.len() != self.times.len() + 1 {
+            return Err(format!(
+                "it holds {} mean-field values for {} sample times",
+                self.ode.len(),
+                self.times.len()
+            ));
+        }
+        Ok(())
+    }
+
     /// As [`RunState::start`], for driving with δ ≥ 3/2 too, which has no
     /// steady state: the run follows the runaway itself (it ends where
     /// the temperature passes the runaway limit, [`EngineError::RunawayHeating`],

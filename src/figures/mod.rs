@@ -23,6 +23,7 @@ pub mod relaxation;
 pub mod runaway;
 pub mod states;
 pub mod tradeoff_chart;
+pub mod v_floor;
 
 use ensemble::RunRecord;
 use plan::{Budget, Point};
@@ -74,7 +75,7 @@ impl<K: PartialEq, P> Default for Curves<K, P> {
 }
 
 /// The figures, in the order they are made.
-pub const FIGURES: [&dyn Figure; 12] = [
+pub const FIGURES: [&dyn Figure; 13] = [
     &fig2::Fig2,
     &fig3::Fig3,
     &fig3_inset::Fig3Inset,
@@ -87,6 +88,7 @@ pub const FIGURES: [&dyn Figure; 12] = [
     &cluster_shape::ClusterShape,
     &states::States,
     &runaway::Runaway,
+    &v_floor::VFloor,
 ];
 
 /// The figure called `name`.

@@ -89,6 +89,37 @@ impl CellGrid {
         (c(x), c(y))
     }
 
+    /// Checks that this is the grid [`CellGrid::new`] makes for a box of
+    /// side `side` and disks of diameter `sigma` (m), with no cell holding
+    /// more than its capacity: the part of a state read from a file that
+    /// the neighbour scans index with.
+    pub fn check(&self, side: f64, sigma: f64) -> Result<(), String> {
+        let fresh = CellGrid::new(side, sigma);
+        if self.per_side != fresh.per_side
+            || self.cell_side != fresh.cell_side
+            || self.side != fresh.side
+            || self.capacity != fresh.capacity
+            || self.edges != fresh.edges
+            || self.slots.len() != fresh.slots.len()
+        {
+            return Err(format!(
+                "the cell grid ({} cells per side of {} m) is not the one for a box of {side} m                  and disks of {sigma} m ({} cells of {} m)",
+                self.per_side, self.cell_side, fresh.per_side, fresh.cell_side
+            ));
+        }
+        let cells = self.per_side * self.per_side;
+        for c in 0..cells {
+            let count = self.slots[c * (1 + self.capacity)] as usize;
+            if count > self.capacity {
+                return Err(format!(
+                    "cell {c} holds {count} disks, more than its capacity {}",
+                    self.capacity
+                ));
+            }
+        }
+        Ok(())
+    }
+
     /// Linear index of cell `(cx, cy)`.
     #[inline]
     pub fn index(&self, cx: usize, cy: usize) -> usize {

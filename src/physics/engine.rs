@@ -692,6 +692,7 @@ fn prefetch<T>(p: *const T) {
 }
 
 mod build;
+mod check;
 mod observe;
 #[cfg(test)]
 mod tests;

@@ -395,6 +395,93 @@ impl EventQueue {
         true
     }
 
+    /// Checks that the queue is one a run could have made, for `n` disks
+    /// at time `now` (s): sizes, the year (finite base, positive width,
+    /// current bucket in range), every list walked from its head to the
+    /// end node without a cycle and each node in the list its time maps
+    /// to, with its back link, every disk with a finite time in exactly one
+    /// list and none earlier than `now` by more than `tolerance` s, and the
+    /// count of the buckets right. A state read from a file passes this
+    /// before any event is taken from it.
+    pub fn check(&self, n: usize, now: f64, tolerance: f64) -> Result<(), String> {
+        let buckets = (BUCKETS_PER_DISK * n).max(1).next_power_of_two();
+        if self.n != n || self.buckets != buckets {
+            return Err(format!(
+                "the event queue is for {} disks in {} buckets, the gas has {n} (expected {buckets} buckets)",
+                self.n, self.buckets
+            ));
+        }
+        if self.words.len() != (n + 1) * NODE_WORDS + buckets + 1 {
+            return Err(format!(
+                "the event queue has {} words, not {}",
+                self.words.len(),
+                (n + 1) * NODE_WORDS + buckets + 1
+            ));
+        }
+        let year = self.base.is_finite() && self.width.is_finite() && self.width > 0.0;
+        if !year || self.inv_width != 1.0 / self.width || self.current >= buckets {
+            return Err(format!(
+                "the event queue's year is not one a run makes (base {} s, width {} s, bucket {})",
+                self.base, self.width, self.current
+            ));
+        }
+        let end = self.end();
+        let mut seen = vec![false; n];
+        let mut in_buckets = 0;
+        for list in 0..=buckets {
+            let mut link = self.head(list);
+            let mut k = self.words[link];
+            while k != end {
+                let i = k as usize;
+                if i > n || seen.get(i).copied().unwrap_or(true) {
+                    return Err(format!(
+                        "the event queue's list {list} links to node {k} twice or out of range"
+                    ));
+                }
+                seen[i] = true;
+                let t = self.time(i);
+                if self.words[Self::word(k, PREV)] as usize != link {
+                    return Err(format!("disk {i}'s queue node has a wrong back link"));
+                }
+                if !t.is_finite() || t < now - tolerance || self.bucket(t) != list {
+                    return Err(format!(
+                        "disk {i}'s event time {t} s does not belong in queue list {list} at t = {now} s"
+                    ));
+                }
+                in_buckets += (list != buckets) as usize;
+                link = Self::word(k, NEXT);
+                k = self.words[link];
+            }
+        }
+        for (i, seen) in seen.iter().enumerate() {
+            let t = self.time(i);
+            let listed = self.words[Self::word(i as u32, PREV)] != UNQUEUED;
+            if !seen && (t != f64::INFINITY || listed) {
+                return Err(format!(
+                    "disk {i}'s event (time {t} s) is in no list of the event queue"
+                ));
+            }
+            let partner = self.payload(i).partner;
+            if partner != u32::MAX && partner as usize >= n {
+                return Err(format!(
+                    "disk {i}'s predicted partner {partner} is not a disk"
+                ));
+            }
+            if self.payload(i).collision.is_nan() {
+                return Err(format!(
+                    "disk {i}'s predicted collision time is not a number"
+                ));
+            }
+        }
+        if in_buckets != self.in_buckets {
+            return Err(format!(
+                "the event queue counts {} events in its buckets and holds {in_buckets}",
+                self.in_buckets
+            ));
+        }
+        Ok(())
+    }
+
     /// Starts an empty year at `base` (s) with buckets `width` wide (s).
     fn start_year(&mut self, base: f64, width: f64) {
         debug_assert!(self.in_buckets == 0);
@@ -474,6 +561,39 @@ mod tests {
             set(&mut q, j, keys[j]);
         }
         assert!(years > 20, "only {years} years: the far list went untested");
+    }
+
+    #[test]
+    fn a_queue_a_run_made_passes_its_check_and_a_damaged_one_does_not() {
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(3);
+        let keys: Vec<f64> = (0..200).map(|_| rng.random_range(0.0..10.0)).collect();
+        let mut q = queue(&keys);
+        let mut now = 0.0;
+        for _ in 0..500 {
+            let (t, i) = q.peek();
+            now = t;
+            set(&mut q, i, t + rng.random_range(0.0..5.0));
+        }
+        q.check(200, now, 0.0).unwrap();
+        assert!(q.check(201, now, 0.0).is_err());
+        // a cycle, a wrong time, a partner out of range
+        let mut cyc = q.clone();
+        let head = cyc.words[cyc.head(cyc.current)];
+        if head != cyc.end() {
+            cyc.words[EventQueue::word(head, NEXT)] = head;
+            assert!(cyc.check(200, now, 0.0).is_err());
+        }
+        let mut late = q.clone();
+        late.write_f64(EventQueue::word(0, TIME), f64::NAN);
+        assert!(late.check(200, now, 0.0).is_err());
+        let mut partner = q.clone();
+        partner.words[EventQueue::word(5, PARTNER)] = 900;
+        assert!(
+            partner
+                .check(200, now, 0.0)
+                .unwrap_err()
+                .contains("partner")
+        );
     }
 
     #[test]
