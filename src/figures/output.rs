@@ -64,3 +64,9 @@ pub fn write_figure(
     draw(&dir.join(format!("{name}.png")), &reduced.panels)?;
     Ok(json)
 }
+
+/// A value for a figure's JSON: `None` (written `null`) where it is not
+/// finite (no value, as for a point whose runs are not all steady).
+pub fn number(v: f64) -> Option<f64> {
+    v.is_finite().then_some(v)
+}

@@ -20,6 +20,7 @@ use serde_json::json;
 
 use super::distribution::mean_err;
 use super::ensemble::RunRecord;
+use super::output::number;
 use super::plan::{Budget, Point, base, point};
 use super::plot::{COLORS, Chart, Panel, Series};
 use super::{Figure, Reduced};
@@ -186,19 +187,18 @@ impl Figure for Runaway {
                 late_from,
                 late_to
             );
-            let num = |v: f64| v.is_finite().then_some(v);
             rows.push(json!({
                 "delta": q.delta, "h_dr": q.h_dr, "h_dr_over_g_r_a": h_over, "t0": t0,
                 "t_star": t_star, "t0_over_t_star": t_star.map(|ts| t0 / ts),
                 "runs": recs.len(), "ran_away": ran_away,
-                "runaway_times_s": times, "runaway_time_mean_s": num(time_mean),
-                "runaway_time_err_s": num(time_err),
+                "runaway_times_s": times, "runaway_time_mean_s": number(time_mean),
+                "runaway_time_err_s": number(time_err),
                 "eq3_runaway_time_s": eq3_time, "eq3_maxwellian_runaway_time_s": maxwell_time,
                 "heating_factor_maxwellian": c,
                 "heating_factor_at_0": factor.first().map(|p| p.1),
-                "heating_factor_late": num(heating_late),
-                "loss_factor_late": num(loss_late),
-                "late_window_s": [num(late_from), num(late_to)],
+                "heating_factor_late": number(heating_late),
+                "loss_factor_late": number(loss_late),
+                "late_window_s": [number(late_from), number(late_to)],
                 "final_t_over_t0": recs.iter().filter(|r| r.runaway_at_s.is_none())
                     .filter_map(|r| r.trace.last().map(|q| q[1] / t0)).collect::<Vec<_>>(),
             }));

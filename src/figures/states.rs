@@ -40,15 +40,20 @@ pub fn states() -> Vec<(&'static str, Params)> {
         ),
         (
             "r = 0.9, δ = -1 (paper: inhomogeneous, singular driving)",
-            Params {
-                r: 0.9,
-                delta: -1.0,
-                t_end: 5.0,
-                transient: Some(1.0),
-                ..base(11025)
-            },
+            singular_driving(),
         ),
     ]
+}
+
+/// The δ = -1 gas (N = 11025, r = 0.9): 5 s, the first second transient.
+pub fn singular_driving() -> Params {
+    Params {
+        r: 0.9,
+        delta: -1.0,
+        t_end: 5.0,
+        transient: Some(1.0),
+        ..base(11025)
+    }
 }
 
 /// The states.

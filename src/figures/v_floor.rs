@@ -12,8 +12,10 @@ use serde_json::json;
 use super::distribution::{alpha, mean_err};
 use super::ensemble::{RunRecord, Steadiness};
 use super::fig2::t_ratios;
+use super::output::number;
 use super::plan::{Budget, Point, base, point, steady_run};
 use super::plot::{COLORS, Chart, Fill, MARKERS, Panel, Series, grade_legend};
+use super::states::singular_driving;
 use super::{Curves, Figure, Reduced};
 use crate::analysis::fit::at_search_bound;
 use crate::physics::Params;
@@ -24,16 +26,7 @@ pub const FLOORS: [f64; 3] = [1e-4, 1e-3, 1e-2];
 /// The two singular drivings: (label, parameters at the default floor).
 fn gases(b: Budget) -> [(&'static str, Params); 2] {
     [
-        (
-            "δ = -1, r = 0.9, N = 11025",
-            Params {
-                r: 0.9,
-                delta: -1.0,
-                t_end: 5.0,
-                transient: Some(1.0),
-                ..base(11025)
-            },
-        ),
+        ("δ = -1, r = 0.9, N = 11025", singular_driving()),
         (
             "δ = -0.5, r = 0.2, N = 1089",
             steady_run(
@@ -105,12 +98,11 @@ impl Figure for VFloor {
                 a,
                 a_err
             );
-            let num = |v: f64| v.is_finite().then_some(v);
             rows.push(json!({
                 "label": p.label, "delta": q.delta, "r": q.r, "n": q.n, "v_floor": q.v_floor,
-                "steadiness": st, "t_ratio": num(ratio), "t_ratio_err": num(ratio_err),
-                "kurtosis": num(kurtosis), "kurtosis_err": num(kurtosis_err),
-                "alpha": num(a), "alpha_err": num(a_err),
+                "steadiness": st, "t_ratio": number(ratio), "t_ratio_err": number(ratio_err),
+                "kurtosis": number(kurtosis), "kurtosis_err": number(kurtosis_err),
+                "alpha": number(a), "alpha_err": number(a_err),
                 "alpha_at_search_bound": at_search_bound(a),
             }));
             // values only where every run passed its test
