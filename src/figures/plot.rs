@@ -891,6 +891,8 @@ fn bounds(v: &[f64]) -> (f64, f64) {
 pub struct Ticks {
     log: bool,
     scientific: bool,
+    /// Decades a log axis spans.
+    decades: f64,
 }
 
 impl Ticks {
@@ -908,6 +910,7 @@ impl Ticks {
         Ticks {
             log,
             scientific: big >= 1e4 || small < 1e-2,
+            decades: if log { (range.1 - range.0).abs() } else { 0.0 },
         }
     }
 
@@ -919,6 +922,15 @@ impl Ticks {
             return "0".into();
         }
         if self.scientific {
+            // a log axis of a decade or more labels its decades and half
+            // decades only: m×10ⁿ labels at finer steps would overlap
+            if self.log && self.decades >= 1.0 {
+                let m = value.abs() / 10f64.powf(value.abs().log10().floor());
+                let coarse = (m - 1.0).abs() < 1e-6 || (m - 3.2).abs() < 0.05;
+                if !coarse {
+                    return String::new();
+                }
+            }
             scientific(value)
         } else {
             let s = format!("{value:.4}");
@@ -1107,6 +1119,9 @@ mod tests {
         let log = Ticks::new((-3.0, 1.0), true);
         assert_eq!(log.label(-2.0), "10⁻²");
         assert_eq!(log.label(0.0), "10⁰");
+        // ... its decades and half decades only: finer m×10ⁿ would overlap
+        assert_eq!(log.label(-1.5), "3.2×10⁻²");
+        assert_eq!(log.label(-1.8), "");
         let log_plain = Ticks::new((-1.0, 2.0), true);
         assert_eq!(log_plain.label(0.0), "1");
         assert_eq!(log_plain.label(-1.0), "0.1");
