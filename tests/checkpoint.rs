@@ -122,6 +122,10 @@ fn a_killed_run_resumes_to_the_same_result_and_trajectory() {
         String::from_utf8_lossy(&full.stderr)
     );
 
+    // an older file at the trajectory's name stays as it is until the
+    // new trajectory is whole
+    let older = b"an older trajectory, kept until the new one is complete\n";
+    std::fs::write(&xyz, older).unwrap();
     // the same run, killed (SIGKILL) once its first checkpoint is on disk
     let mut child = Command::new(env!("CARGO_BIN_EXE_granular-gas"))
         .args(base)
@@ -139,8 +143,11 @@ fn a_killed_run_resumes_to_the_same_result_and_trajectory() {
     let status = child.wait().unwrap();
     assert!(ckpt.exists(), "no checkpoint appeared");
     assert!(!status.success(), "the run ended before it could be killed");
-    // what the killed run left is a readable trajectory of whole frames
-    granular_gas::experiment::trajectory::read_frame(&xyz, None).expect("whole frames");
+    // what the killed run left is a readable trajectory of whole frames,
+    // beside the older file, which is untouched
+    let part = granular_gas::experiment::trajectory::part_path(&xyz);
+    granular_gas::experiment::trajectory::read_frame(&part, None).expect("whole frames");
+    assert_eq!(std::fs::read(&xyz).unwrap(), older);
 
     let resumed = granular_gas(&[
         "run",
@@ -168,6 +175,7 @@ fn a_killed_run_resumes_to_the_same_result_and_trajectory() {
         std::fs::read(&full_xyz).unwrap(),
         std::fs::read(&xyz).unwrap()
     );
+    assert!(!part.exists(), "the .part file is left over");
 }
 
 #[test]
@@ -274,6 +282,41 @@ fn bad_checkpoints_and_contradicting_flags_are_refused_and_change_nothing() {
         text,
         "the notes were changed"
     );
+    assert!(!dump.exists());
+    // a trajectory of another gas is not gone on with, and left whole
+    let other = dir.join("other.xyz");
+    let o = granular_gas(&[
+        "run",
+        "--n",
+        "100",
+        "--t-end",
+        "1",
+        "--trajectory",
+        s(&other),
+        "--every",
+        "0.5",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let other_text = std::fs::read(&other).unwrap();
+    let o = granular_gas(&[
+        "run",
+        "--resume",
+        s(&ckpt),
+        "--trajectory",
+        s(&other),
+        "--every",
+        "0.5",
+        "--dump",
+        s(&dump),
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("holds 100 disks") && err.contains("not this run's trajectory"),
+        "{err}"
+    );
+    assert_eq!(std::fs::read(&other).unwrap(), other_text);
+    assert!(!granular_gas::experiment::trajectory::part_path(&other).exists());
     assert!(!dump.exists());
     // the same preset and overrides as the checkpoint's run: no contradiction
     let o = granular_gas(&[

@@ -10,7 +10,7 @@ use crate::experiment::checkpoint::{self, CheckpointError, CheckpointObserver};
 use crate::experiment::files::{self, FileError};
 use crate::experiment::report::SteadyStateEvidence;
 use crate::experiment::run::{Observer, Report, RunError, RunState};
-use crate::experiment::trajectory::{TrajectoryObserver, TrajectoryWriter};
+use crate::experiment::trajectory::{TrajectoryObserver, TrajectoryWriter, part_path};
 use crate::physics::Simulation;
 
 /// Flags of `granular-gas run`.
@@ -114,7 +114,9 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
     }
     let writer = match (&a.trajectory, &a.resume) {
         (Some(p), None) => Some(TrajectoryWriter::create(p)?),
-        (Some(p), Some(_)) if p.exists() => Some(TrajectoryWriter::resume(p, state.time())?),
+        (Some(p), Some(_)) if p.exists() || part_path(p).exists() => {
+            Some(TrajectoryWriter::resume(p, &state.current(), state.time())?)
+        }
         (Some(p), Some(_)) => Some(TrajectoryWriter::create(p)?),
         (None, _) => None,
     };
@@ -136,6 +138,10 @@ pub fn run(a: &RunArgs) -> Result<(), Failure> {
     let mut bar = super::progress::Bar::new(t_end);
     state.drive(&mut observers, &mut |p| bar.update(p))?;
     bar.finish();
+    drop(observers);
+    if let Some(t) = trajectory {
+        t.finish()?;
+    }
     let out = state.finish();
 
     if let Some(p) = &a.trace {

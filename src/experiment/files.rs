@@ -102,6 +102,28 @@ pub fn write_atomically(
         let _ = fs::remove_file(&tmp);
         return Err(io_err(e));
     }
+    sync_folder(path)
+}
+
+/// Forces the folder entry of `path` (a rename into it) onto the disk, so
+/// that after a power cut the name points at the whole new file. Where a
+/// folder cannot be opened for this (not a Unix system), nothing is done.
+pub fn sync_folder(path: &Path) -> Result<(), FileError> {
+    #[cfg(unix)]
+    {
+        let folder = match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p,
+            _ => Path::new("."),
+        };
+        File::open(folder)
+            .and_then(|f| f.sync_all())
+            .map_err(|source| FileError::Io {
+                path: folder.to_path_buf(),
+                source,
+            })?;
+    }
+    #[cfg(not(unix))]
+    let _ = path;
     Ok(())
 }
 

@@ -21,9 +21,14 @@ use super::files::FileError;
 use super::run::{Observer, RunError, RunState, Schedule};
 use crate::physics::GasState;
 
-/// An extended-XYZ file being written.
+/// An extended-XYZ file being written: into `FILE.part` until the run
+/// ends ([`TrajectoryWriter::finish`] renames it to `FILE`), so that a file
+/// already at `FILE` stays as it was until it is replaced by a whole one.
 pub struct TrajectoryWriter {
     file: File,
+    /// `FILE.part`, being written.
+    part: PathBuf,
+    /// `FILE`, what `finish` renames it to.
     path: PathBuf,
     frames: usize,
 }
@@ -39,67 +44,149 @@ pub struct FrameInfo {
     pub collisions: u64,
 }
 
+/// Where the trajectory for `path` is written until its run ends:
+/// `FILE.part` beside it.
+pub fn part_path(path: &Path) -> PathBuf {
+    let mut name = path.file_name().unwrap_or_default().to_os_string();
+    name.push(".part");
+    path.with_file_name(name)
+}
+
 impl TrajectoryWriter {
-    /// Creates (or truncates) `path`.
+    /// Starts a trajectory for `path`: frames go to `FILE.part` (created,
+    /// or emptied when a run that was not resumed left one); `path` itself
+    /// is not touched before [`TrajectoryWriter::finish`].
     pub fn create(path: &Path) -> Result<Self, FileError> {
-        let file = File::create(path).map_err(|source| FileError::Io {
-            path: path.to_path_buf(),
+        let part = part_path(path);
+        let file = File::create(&part).map_err(|source| FileError::Io {
+            path: part.clone(),
             source,
         })?;
         Ok(TrajectoryWriter {
             file,
+            part,
             path: path.to_path_buf(),
             frames: 0,
         })
     }
 
-    /// Opens `path` to go on after a resume at time `t`: frames after `t`
-    /// (written by the run that was interrupted after its checkpoint) and a
-    /// torn last frame are cut off, then new frames are appended.
-    pub fn resume(path: &Path, t: f64) -> Result<Self, FileError> {
-        let io = |source| FileError::Io {
-            path: path.to_path_buf(),
-            source,
+    /// Goes on after a resume from a checkpoint at time `t` whose gas is
+    /// `state`: with `FILE.part` where the interrupted run left one, else
+    /// with a copy of `FILE` (left as it is). Frames after `t` (written
+    /// after the checkpoint) and a torn last frame are cut off; the last
+    /// frame kept must be of the checkpoint's gas (its number of disks, box
+    /// and radius) and, where it is at `t`, at its positions (to the six
+    /// digits written). A file with text and no frame, or of another gas,
+    /// is refused and left as it is.
+    pub fn resume(path: &Path, state: &GasState, t: f64) -> Result<Self, FileError> {
+        let part = part_path(path);
+        let source = if part.exists() {
+            part.clone()
+        } else {
+            path.to_path_buf()
         };
-        let text = std::fs::read_to_string(path).map_err(io)?;
-        let mut keep = 0usize;
-        let mut frames = 0usize;
+        let io = |p: &Path| {
+            let p = p.to_path_buf();
+            move |source| FileError::Io { path: p, source }
+        };
+        let text = std::fs::read_to_string(&source).map_err(io(&source))?;
+        let bad = |line: usize, reason: String| FileError::Format {
+            path: source.clone(),
+            line,
+            reason,
+        };
         let all = scan(&text);
-        for frame in &all {
-            if frame.time > t * (1.0 + 1e-12) {
-                break;
-            }
-            keep = frame.end;
-            frames += 1;
-        }
         // a file with text and no frame at all is not this run's
         // trajectory: refused, never cut to nothing
         if all.is_empty() && !text.trim().is_empty() {
-            return Err(FileError::Format {
-                path: path.to_path_buf(),
-                line: 1,
-                reason: "holds no extended-XYZ frame: not a trajectory to go on with \
-                         (left as it is; name another --trajectory file)"
+            return Err(bad(
+                1,
+                "holds no extended-XYZ frame: not a trajectory to go on with \
+                 (left as it is; name another --trajectory file)"
                     .into(),
-            });
+            ));
         }
-        let file = OpenOptions::new().write(true).open(path).map_err(io)?;
-        file.set_len(keep as u64).map_err(io)?;
+        let kept = all
+            .iter()
+            .take_while(|f| f.time <= t * (1.0 + 1e-12))
+            .count();
+        if kept > 0 {
+            let last = parse_frame(&source, &text, &all, kept - 1)?;
+            let line = if kept == 1 {
+                1
+            } else {
+                text[..all[kept - 2].end].lines().count() + 1
+            };
+            let same_gas = last.positions.len() == state.positions.len()
+                && close(last.side, state.side)
+                && close(last.radius, state.radius);
+            if !same_gas {
+                return Err(bad(
+                    line,
+                    format!(
+                        "its frame at t = {} s holds {} disks in a box of {} m, the checkpoint \
+                         {} disks in {} m: not this run's trajectory (left as it is)",
+                        all[kept - 1].time,
+                        last.positions.len(),
+                        last.side,
+                        state.positions.len(),
+                        state.side
+                    ),
+                ));
+            }
+            if (all[kept - 1].time - t).abs() <= 1e-9 * t.abs().max(1e-300) {
+                let moved = last
+                    .positions
+                    .iter()
+                    .zip(&state.positions)
+                    .any(|(a, b)| !close_in_box(a, b, state.side));
+                if moved {
+                    return Err(bad(
+                        line,
+                        format!(
+                            "its frame at the checkpoint's time t = {t} s is not at the \
+                             checkpoint's positions: not this run's trajectory (left as it is)"
+                        ),
+                    ));
+                }
+            }
+        }
+        let keep = if kept == 0 { 0 } else { all[kept - 1].end };
+        if source != part {
+            std::fs::write(&part, &text.as_bytes()[..keep]).map_err(io(&part))?;
+        }
+        let file = OpenOptions::new()
+            .write(true)
+            .open(&part)
+            .map_err(io(&part))?;
+        file.set_len(keep as u64).map_err(io(&part))?;
         let mut w = TrajectoryWriter {
             file,
+            part: part.clone(),
             path: path.to_path_buf(),
-            frames,
+            frames: kept,
         };
         use std::io::Seek;
-        w.file.seek(std::io::SeekFrom::End(0)).map_err(io)?;
+        w.file.seek(std::io::SeekFrom::End(0)).map_err(io(&part))?;
         Ok(w)
+    }
+
+    /// Ends the trajectory: its frames onto the disk, `FILE.part` renamed
+    /// to `FILE` (replacing what was there), the folder synced.
+    pub fn finish(mut self) -> Result<(), FileError> {
+        self.sync()?;
+        std::fs::rename(&self.part, &self.path).map_err(|source| FileError::Io {
+            path: self.path.clone(),
+            source,
+        })?;
+        super::files::sync_folder(&self.path)
     }
 
     /// Forces the frames written so far onto the disk (before a checkpoint,
     /// so that a checkpoint never survives frames that came before it).
     pub fn sync(&mut self) -> Result<(), FileError> {
         self.file.sync_data().map_err(|source| FileError::Io {
-            path: self.path.clone(),
+            path: self.part.clone(),
             source,
         })
     }
@@ -135,7 +222,7 @@ impl TrajectoryWriter {
             .write_all(s.as_bytes())
             .and_then(|_| self.file.flush())
             .map_err(|source| FileError::Io {
-                path: self.path.clone(),
+                path: self.part.clone(),
                 source,
             })?;
         self.frames += 1;
@@ -155,6 +242,25 @@ impl TrajectoryObserver {
     pub fn new(writer: TrajectoryWriter, every: f64) -> Self {
         TrajectoryObserver { writer, every }
     }
+
+    /// Ends the trajectory after its run ([`TrajectoryWriter::finish`]).
+    pub fn finish(self) -> Result<(), FileError> {
+        self.writer.finish()
+    }
+}
+
+/// Whether two lengths agree to the six digits a frame is written with.
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= 1e-5 * a.abs().max(b.abs())
+}
+
+/// Whether two positions in a periodic box of side `side` agree to the
+/// digits a frame is written with.
+fn close_in_box(a: &[f64; 2], b: &[f64; 2], side: f64) -> bool {
+    a.iter().zip(b).all(|(x, y)| {
+        let d = (x - y).abs();
+        d.min(side - d) <= 1e-5 * side
+    })
 }
 
 impl<D: Dynamics> Observer<D> for TrajectoryObserver {
@@ -444,7 +550,10 @@ mod tests {
             };
             w.write_frame(&state(k as f64), info).unwrap();
         }
-        drop(w);
+        // nothing at the file's name until the trajectory is finished
+        assert!(!path.exists());
+        w.finish().unwrap();
+        assert!(!part_path(&path).exists());
         let last = read_frame(&path, None).unwrap();
         assert_eq!(last, state(2.0));
         assert_eq!(read_frame(&path, Some(0)).unwrap().time, 0.0);
@@ -452,11 +561,24 @@ mod tests {
         let text = std::fs::read_to_string(&path).unwrap();
         std::fs::write(&path, &text[..text.len() - 20]).unwrap();
         assert_eq!(read_frame(&path, None).unwrap().time, 1.0);
-        // resume at t = 0.5: frames 1 and the torn 2 go, frame 0 stays
-        let w = TrajectoryWriter::resume(&path, 0.5).unwrap();
+        // resume at t = 0.5: frames 1 and the torn 2 go, frame 0 stays,
+        // in FILE.part; FILE is left as it was until the end
+        let w = TrajectoryWriter::resume(&path, &state(0.5), 0.5).unwrap();
         assert_eq!(w.frames(), 1);
-        drop(w);
+        assert_eq!(
+            std::fs::read_to_string(&path).unwrap(),
+            text[..text.len() - 20]
+        );
+        w.finish().unwrap();
         assert!(read_frame(&path, Some(1)).is_err());
+        // a checkpoint at t = 0 whose disks are elsewhere is not this run's
+        let mut moved = state(0.0);
+        moved.positions[0][0] += 0.02;
+        let e = TrajectoryWriter::resume(&path, &moved, 0.0).err().unwrap();
+        assert!(
+            e.to_string().contains("not at the checkpoint's positions"),
+            "{e}"
+        );
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }
