@@ -76,4 +76,14 @@ fi
 unset UPDATE_SNAPSHOTS
 # Every test binary runs, even after a failure, so that one failure does not
 # hide the others.
-exec cargo test --release --no-fail-fast "$@"
+status=0
+cargo test --release --no-fail-fast "$@" || status=$?
+# The headless build (no gui feature: no wgpu, winit, egui), whose users
+# script runs and figures: its library's own tests, which need no renderer
+# (only the library is built again without the feature). Not when ARGS pick
+# tests of the default build.
+if [ $# -eq 0 ]; then
+  say "the headless build's library tests (--no-default-features)"
+  cargo test --release --no-default-features --lib || status=$?
+fi
+exit $status
