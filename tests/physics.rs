@@ -256,26 +256,29 @@ fn relaxation_at_delta_one_has_rate_half_h_dr_for_every_r() {
             .collect();
         let y_eq = late.iter().sum::<f64>() / late.len() as f64;
         let y0 = y_sum[0];
-        // Least squares of y(t) = y_eq - (y_eq - y0) exp(-lambda t), t < 5 s.
-        let cost = |lambda: f64| -> f64 {
-            times
-                .iter()
-                .zip(&y_sum)
-                .filter(|(t, _)| **t < 5.0)
-                .map(|(t, y)| (y - (y_eq - (y_eq - y0) * (-lambda * t).exp())).powi(2))
-                .sum()
-        };
-        let (mut lo, mut hi) = (0.01, 10.0);
-        for _ in 0..200 {
-            let m1 = lo + (hi - lo) / 3.0;
-            let m2 = hi - (hi - lo) / 3.0;
-            if cost(m1) < cost(m2) {
-                hi = m2;
-            } else {
-                lo = m1;
-            }
-        }
-        let lambda = 0.5 * (lo + hi);
+        // An estimator of its own (not the figure's nonlinear fit): a
+        // straight line through ln(y_eq - y) against t, by least squares in
+        // closed form, while the gap is above a fifth of its start (below,
+        // the noise of the mean trace takes over).
+        let points: Vec<(f64, f64)> = times
+            .iter()
+            .zip(&y_sum)
+            .filter(|(t, y)| **t < 5.0 && y_eq - **y > 0.2 * (y_eq - y0))
+            .map(|(t, y)| (*t, (y_eq - y).ln()))
+            .collect();
+        assert!(
+            points.len() >= 10,
+            "r = {r}: {} points to fit",
+            points.len()
+        );
+        let n = points.len() as f64;
+        let (mt, ml) = points
+            .iter()
+            .fold((0.0, 0.0), |(a, b), p| (a + p.0 / n, b + p.1 / n));
+        let (stl, stt) = points.iter().fold((0.0, 0.0), |(a, b), p| {
+            (a + (p.0 - mt) * (p.1 - ml), b + (p.0 - mt).powi(2))
+        });
+        let lambda = -stl / stt;
         let expected = p.h_dr / 2.0;
         assert!(
             (lambda / expected - 1.0).abs() < 0.15,
