@@ -120,6 +120,60 @@ fn bad_outputs_and_inputs_fail_cleanly_and_leave_nothing() {
     assert!(err(&o).contains("garbage.csv"), "{}", err(&o));
     assert!(!out.exists());
 
+    // dumps whose contents break a rule: each named with its line and value
+    // (kept in a folder of their own)
+    let inputs = scratch("bad-dumps");
+    let header = "# box_side_m = 0.1\n# radius_m = 0.001\nx,y,vx,vy\n";
+    for (name, text, message) in [
+        (
+            "outside.csv",
+            format!("{header}0.05,0.05,0,0\n0.2,0.05,0,0\n"),
+            "line 5: disk 1: position (0.2, 0.05) m is not in the box [0, 0.1] m",
+        ),
+        (
+            "radius.csv",
+            "# box_side_m = 0.1\n# radius_m = 0.2\nx,y,vx,vy\n0.05,0.05,0,0\n".to_string(),
+            "radius 0.2 m is not in (0, half the box side",
+        ),
+        (
+            "header.csv",
+            "# box_side_m = ten\nx,y,vx,vy\n0.05,0.05,0,0\n".to_string(),
+            "line 1: box_side_m = \"ten\" is not a number",
+        ),
+    ] {
+        let path = inputs.join(name);
+        std::fs::write(&path, &text).unwrap();
+        let o = granular_gas(&[
+            "snapshot",
+            "--from",
+            path.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(2), "{name}: {}", err(&o));
+        assert!(err(&o).contains(message), "{name}: {}", err(&o));
+        assert!(!out.exists());
+    }
+    // overlapping disks are drawn, and counted
+    let overlapping = inputs.join("overlapping.csv");
+    std::fs::write(
+        &overlapping,
+        format!("{header}0.05,0.05,0,0\n0.0505,0.05,0,0\n"),
+    )
+    .unwrap();
+    let o = granular_gas(&[
+        "snapshot",
+        "--from",
+        overlapping.to_str().unwrap(),
+        "--size",
+        "64",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", err(&o));
+    assert!(err(&o).contains("1 pairs of disks overlap"), "{}", err(&o));
+    std::fs::remove_file(&out).unwrap();
+
     let o = granular_gas(&[
         "snapshot",
         "--preset",

@@ -7,6 +7,7 @@ use clap::{Args, ValueEnum};
 
 use super::{Failure, SimArgs};
 use crate::experiment::files;
+use crate::physics::engine::OVERLAP_TOLERANCE;
 use crate::picture::{self, ColorMode};
 use crate::render::Gpu;
 use crate::render::color::Palette;
@@ -105,6 +106,16 @@ pub fn snapshot(a: &SnapshotArgs) -> Result<(), Failure> {
             } else {
                 files::read_dump(path)?
             };
+            // drawn as they are, but said: a state the engine wrote has none
+            let overlaps = state.overlapping_pairs(OVERLAP_TOLERANCE);
+            if overlaps > 0 {
+                eprintln!(
+                    "warning: {}: {overlaps} pairs of disks overlap by more than \
+                     {OVERLAP_TOLERANCE:e} of a diameter (not a state the engine makes); \
+                     drawn as they are",
+                    path.display()
+                );
+            }
             let caption = format!(
                 "{}: N = {}, t = {:.4} s",
                 path.file_name()

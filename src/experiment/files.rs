@@ -200,6 +200,7 @@ pub fn read_dump(path: &Path) -> Result<GasState, FileError> {
     let mut header_seen = false;
     let mut positions = Vec::new();
     let mut velocities = Vec::new();
+    let mut data_lines = Vec::new();
     for (k, line) in text.lines().enumerate() {
         let no = k + 1;
         let line = line.trim();
@@ -208,15 +209,18 @@ pub fn read_dump(path: &Path) -> Result<GasState, FileError> {
         }
         if let Some(comment) = line.strip_prefix('#') {
             if let Some((key, value)) = comment.split_once('=') {
-                let value: f64 = match value.trim().parse() {
-                    Ok(v) => v,
-                    Err(_) => continue,
-                };
-                match key.trim() {
+                let key = key.trim();
+                if !matches!(key, "box_side_m" | "radius_m" | "time_s") {
+                    continue;
+                }
+                let value: f64 = value
+                    .trim()
+                    .parse()
+                    .map_err(|_| bad(no, format!("{key} = {:?} is not a number", value.trim())))?;
+                match key {
                     "box_side_m" => side = Some(value),
                     "radius_m" => radius = value,
-                    "time_s" => time = value,
-                    _ => {}
+                    _ => time = value,
                 }
             }
             continue;
@@ -241,24 +245,27 @@ pub fn read_dump(path: &Path) -> Result<GasState, FileError> {
         }
         positions.push([values[0], values[1]]);
         velocities.push([values[2], values[3]]);
+        data_lines.push(no);
     }
     let side = side.ok_or_else(|| bad(1, "no '# box_side_m = ...' header comment".into()))?;
-    if !(side.is_finite() && side > 0.0) {
-        return Err(bad(1, format!("box side {side} is not a positive number")));
-    }
-    if !(radius.is_finite() && radius > 0.0) {
-        return Err(bad(1, format!("radius {radius} is not a positive number")));
-    }
-    if positions.is_empty() {
-        return Err(bad(1, "no disks".into()));
-    }
-    Ok(GasState {
+    let state = GasState {
         side,
         radius,
         time,
         positions,
         velocities,
-    })
+    };
+    // the checks every state read from a file passes; a disk's line is
+    // its number after the header lines
+    state.check().map_err(|reason| {
+        let line = reason
+            .strip_prefix("disk ")
+            .and_then(|r| r.split(':').next()?.parse::<usize>().ok())
+            .and_then(|i| data_lines.get(i).copied())
+            .unwrap_or(1);
+        bad(line, reason)
+    })?;
+    Ok(state)
 }
 
 /// Writes `image` as a PNG file, atomically, as small as its content

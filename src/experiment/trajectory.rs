@@ -513,13 +513,23 @@ fn parse_frame(
             ),
         ));
     }
-    Ok(GasState {
+    let state = GasState {
         side: cell[0],
         radius: radius.unwrap_or(1e-3),
         time,
         positions,
         velocities,
-    })
+    };
+    // the checks every state read from a file passes; a disk's line is
+    // its number after the frame's two header lines
+    state.check().map_err(|reason| {
+        let line = reason
+            .strip_prefix("disk ")
+            .and_then(|r| r.split(':').next()?.parse::<usize>().ok())
+            .map_or(first_line, |i| first_line + 2 + i);
+        bad(line, format!("frame {index}: {reason}"))
+    })?;
+    Ok(state)
 }
 
 #[cfg(test)]

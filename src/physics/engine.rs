@@ -693,6 +693,7 @@ fn prefetch<T>(p: *const T) {
 
 mod build;
 mod check;
+pub use check::OVERLAP_TOLERANCE;
 mod observe;
 #[cfg(test)]
 mod tests;
