@@ -115,7 +115,7 @@ impl TrajectoryWriter {
             let line = if kept == 1 {
                 1
             } else {
-                text[..all[kept - 2].end].lines().count() + 1
+                all[kept - 2].lines + 1
             };
             let same_gas = last.positions.len() == state.positions.len()
                 && close(last.side, state.side)
@@ -290,6 +290,10 @@ impl<D: Dynamics> Observer<D> for TrajectoryObserver {
 struct Located {
     /// Byte offset after the frame.
     end: usize,
+    /// Lines of the file up to the frame's end (so that a frame's first
+    /// line needs no count from the start: reading every frame stays
+    /// linear in the file's length).
+    lines: usize,
     time: f64,
 }
 
@@ -297,6 +301,7 @@ struct Located {
 fn scan(text: &str) -> Vec<Located> {
     let mut out = Vec::new();
     let mut offset = 0usize;
+    let mut line_count = 0usize;
     let mut lines = text.split_inclusive('\n');
     while let Some(count_line) = lines.next() {
         let Ok(n) = count_line.trim().parse::<usize>() else {
@@ -318,7 +323,12 @@ fn scan(text: &str) -> Vec<Located> {
             break;
         }
         let time = global(comment, "Time").unwrap_or(f64::NAN);
-        out.push(Located { end, time });
+        line_count += 2 + n;
+        out.push(Located {
+            end,
+            lines: line_count,
+            time,
+        });
         offset = end;
     }
     out
@@ -339,7 +349,7 @@ fn damaged_middle(path: &Path, text: &str, frames: &[Located]) -> Result<(), Fil
     if headers > 1 || (!rest.trim().is_empty() && !starts_a_frame) {
         return Err(FileError::Format {
             path: path.to_path_buf(),
-            line: text[..end].lines().count() + 1,
+            line: frames.last().map_or(0, |f| f.lines) + 1,
             reason: format!(
                 "after {} complete frames the text is not a frame{}; the file is damaged here",
                 frames.len(),
@@ -432,7 +442,11 @@ fn parse_frame(
     };
     let start = if index == 0 { 0 } else { frames[index - 1].end };
     let body = &text[start..frames[index].end];
-    let first_line = text[..start].lines().count() + 1;
+    let first_line = if index == 0 {
+        1
+    } else {
+        frames[index - 1].lines + 1
+    };
     let mut lines = body.lines();
     let n: usize = lines
         .next()
