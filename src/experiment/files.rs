@@ -182,13 +182,21 @@ pub fn write_dump(path: &Path, state: &GasState) -> Result<(), FileError> {
     })
 }
 
-/// Reads a state written by [`write_dump`]. A missing radius defaults to
-/// 1 mm (the paper's), a missing time to 0.
+/// Reads a state written by [`write_dump`] ([`parse_dump`] of the file's
+/// text).
 pub fn read_dump(path: &Path) -> Result<GasState, FileError> {
     let text = fs::read_to_string(path).map_err(|source| FileError::Io {
         path: path.to_path_buf(),
         source,
     })?;
+    parse_dump(&text, path)
+}
+
+/// The state in the text of a dump ([`write_dump`]'s format; `path` names
+/// it in messages), checked as every state read from a file is
+/// ([`GasState::check`]). A missing radius defaults to 1 mm (the paper's),
+/// a missing time to 0.
+pub fn parse_dump(text: &str, path: &Path) -> Result<GasState, FileError> {
     let bad = |line: usize, reason: String| FileError::Format {
         path: path.to_path_buf(),
         line,

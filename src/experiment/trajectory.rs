@@ -378,16 +378,23 @@ pub fn read_frame(path: &Path, k: Option<usize>) -> Result<GasState, FileError> 
         path: path.to_path_buf(),
         source,
     })?;
+    frame_of(&text, path, k)
+}
+
+/// Frame `k` (from 0; `None`: the last complete one) of the text of an
+/// extended-XYZ trajectory (`path` names it in messages), checked as every
+/// state read from a file is.
+pub fn frame_of(text: &str, path: &Path, k: Option<usize>) -> Result<GasState, FileError> {
     let bad = |line: usize, reason: String| FileError::Format {
         path: path.to_path_buf(),
         line,
         reason,
     };
-    let frames = scan(&text);
+    let frames = scan(text);
     if frames.is_empty() {
         return Err(bad(1, "no complete extended-XYZ frame".into()));
     }
-    damaged_middle(path, &text, &frames)?;
+    damaged_middle(path, text, &frames)?;
     let index = k.unwrap_or(frames.len() - 1);
     if index >= frames.len() {
         return Err(bad(
@@ -398,7 +405,7 @@ pub fn read_frame(path: &Path, k: Option<usize>) -> Result<GasState, FileError> 
             ),
         ));
     }
-    parse_frame(path, &text, &frames, index)
+    parse_frame(path, text, &frames, index)
 }
 
 /// Every complete frame of an extended-XYZ file written by
@@ -406,13 +413,23 @@ pub fn read_frame(path: &Path, k: Option<usize>) -> Result<GasState, FileError> 
 /// of `count`. The file is read once; an error of `each` stops the walk.
 pub fn each_frame<E: From<FileError>>(
     path: &Path,
-    mut each: impl FnMut(usize, usize, GasState) -> Result<(), E>,
+    each: impl FnMut(usize, usize, GasState) -> Result<(), E>,
 ) -> Result<usize, E> {
     let text = std::fs::read_to_string(path).map_err(|source| FileError::Io {
         path: path.to_path_buf(),
         source,
     })?;
-    let frames = scan(&text);
+    each_frame_of(&text, path, each)
+}
+
+/// [`each_frame`] over the text of a trajectory (`path` names it in
+/// messages).
+pub fn each_frame_of<E: From<FileError>>(
+    text: &str,
+    path: &Path,
+    mut each: impl FnMut(usize, usize, GasState) -> Result<(), E>,
+) -> Result<usize, E> {
+    let frames = scan(text);
     if frames.is_empty() {
         return Err(FileError::Format {
             path: path.to_path_buf(),
@@ -421,9 +438,9 @@ pub fn each_frame<E: From<FileError>>(
         }
         .into());
     }
-    damaged_middle(path, &text, &frames)?;
+    damaged_middle(path, text, &frames)?;
     for k in 0..frames.len() {
-        each(k, frames.len(), parse_frame(path, &text, &frames, k)?)?;
+        each(k, frames.len(), parse_frame(path, text, &frames, k)?)?;
     }
     Ok(frames.len())
 }

@@ -5,6 +5,7 @@
 //! message instead of reaching an index panic or a loop on a NaN.
 
 use super::Simulation;
+use crate::physics::params::MAX_CELLS;
 
 /// Largest overlap accepted in a state read from a file, in diameters: the
 /// engine's own overlaps are round-off, 10⁻¹⁰ of a diameter and less.
@@ -57,6 +58,15 @@ impl Simulation {
         }
         if !(self.time.is_finite() && self.time >= 0.0) {
             return Err(format!("the clock {} s is not a finite time", self.time));
+        }
+        // before a grid is built to compare with: no more cells than a run
+        // may have
+        let cells = (g.side / sigma).powi(2);
+        if cells > MAX_CELLS {
+            return Err(format!(
+                "a box {} diameters wide needs {cells:.3e} cells, more than the {MAX_CELLS:.3e} allowed",
+                g.side / sigma
+            ));
         }
         self.cells.check(g.side, sigma)?;
         let tolerance = 1e-9 * self.time.abs().max(1.0);
