@@ -12,6 +12,7 @@ use super::cluster_lifetime::lifetime_run;
 use super::distribution::mean_err;
 use super::ensemble::{RunRecord, timelines};
 use super::fig2::t_ratios;
+use crate::analysis::stationarity::stationarity;
 use super::plan::{Budget, Point, base, point};
 use super::plot::{COLORS, Chart, Panel, STROKES, Series};
 use super::{Figure, Reduced};
@@ -74,7 +75,7 @@ impl Figure for States {
     fn reduce(&self, runs: &[(&Point, Vec<&RunRecord>)]) -> Result<Reduced, String> {
         let mut csv = String::from(
             "state,r,delta,n,runs,t_ratio,t_ratio_err,crystalline_end,crystalline_end_err,\
-             density_fluctuation_end,density_fluctuation_end_err,not_stationary\n",
+             density_fluctuation_end,density_fluctuation_end_err,not_stationary,density_steady_runs\n",
         );
         let mut points_json = Vec::new();
         let (mut cryst, mut dens) = (Vec::new(), Vec::new());
@@ -93,9 +94,19 @@ impl Figure for States {
                     .collect::<Vec<_>>(),
             );
             let (_, t, te, drifting) = t_ratios(records);
+            // the observable of the claim, tested as T is: the density
+            // fluctuation after the transient, by the stationarity test
+            let from = prm.transient_time();
+            let density_steady = tl
+                .iter()
+                .filter(|t| {
+                    let start = ((from / t.dt).ceil() as usize).min(t.density_fluctuation.len());
+                    stationarity(&t.density_fluctuation[start..]).is_some_and(|v| v.stationary)
+                })
+                .count();
             let _ = writeln!(
                 csv,
-                "\"{}\",{},{},{},{},{t},{te},{c},{ce},{d},{de},{drifting}",
+                "\"{}\",{},{},{},{},{t},{te},{c},{ce},{d},{de},{drifting},{density_steady}",
                 p.label,
                 prm.r,
                 prm.delta,
@@ -105,7 +116,8 @@ impl Figure for States {
             points_json.push(json!({"state": p.label, "r": prm.r, "delta": prm.delta, "n": prm.n,
                 "runs": records.len(), "t_ratio": t, "t_ratio_err": te,
                 "crystalline_end": c, "crystalline_end_err": ce,
-                "density_fluctuation_end": d, "density_fluctuation_end_err": de, "not_stationary": drifting}));
+                "density_fluctuation_end": d, "density_fluctuation_end_err": de, "not_stationary": drifting,
+                "density_steady_runs": density_steady}));
             // Run-averaged curves against the time since switch-on (log
             // axis: the runs last 2-100 s), from the first instant.
             let dt = tl[0].dt;
