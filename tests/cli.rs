@@ -93,9 +93,11 @@ fn an_unknown_preset_lists_the_known_ones() {
 }
 
 #[test]
-fn runaway_driving_exits_cleanly_with_its_message() {
+fn runaway_driving_is_refused_as_bad_input_with_its_message() {
+    // δ ≥ 3/2 has no steady state: refused before anything runs (exit 2,
+    // bad input), not stopped as a run (exit 3)
     let o = granular_gas(&["run", "--preset", "fig3", "--delta", "2"]);
-    assert_eq!(o.status.code(), Some(3));
+    assert_eq!(o.status.code(), Some(2));
     let err = stderr(&o);
     assert!(err.contains("delta = 2") && err.contains("3/2"), "{err}");
     assert!(o.stdout.is_empty());
@@ -190,16 +192,24 @@ fn an_unwritable_output_fails_before_running_and_leaves_nothing() {
     // An existing file is not damaged by a run that fails.
     let trace = dir.join("trace.csv");
     std::fs::write(&trace, "keep me\n").unwrap();
+    // (an elastic gas under δ = 1 driving heats without bound: the run
+    // stops at the runaway limit, exit 3)
     let o = granular_gas(&[
         "run",
         "--preset",
         "fig3",
-        "--delta",
-        "2",
+        "--r",
+        "1",
+        "--h-dr",
+        "20",
+        "--t0",
+        "0.001",
+        "--t-end",
+        "1",
         "--trace",
         trace.to_str().unwrap(),
     ]);
-    assert_eq!(o.status.code(), Some(3));
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
     assert_eq!(std::fs::read_to_string(&trace).unwrap(), "keep me\n");
 }
 

@@ -129,12 +129,13 @@ pub fn figures(a: &FiguresArgs) -> Result<(), Failure> {
         .map(|n| plan::figure(n, budget).expect("known figure"))
         .collect();
     let units = plan::units(&plans);
+    // every flag checked before anything is made
+    let shard = shard(a)?;
     std::fs::create_dir_all(&a.out).map_err(|e| {
         Failure::Input(format!("cannot create the folder {}: {e}", a.out.display()))
     })?;
     crate::experiment::files::check_writable(&a.out.join("probe"))?;
     let started = Instant::now();
-    let shard = shard(a)?;
     if !a.merge {
         let (i, n) = shard.unwrap_or((0, 1));
         let mine = units.iter().enumerate().filter(|(k, _)| k % n == i).count();

@@ -11,6 +11,7 @@ use crate::experiment::files::{self, FileError};
 use crate::experiment::report::SteadyStateEvidence;
 use crate::experiment::run::{Observer, Report, RunError, RunState};
 use crate::experiment::trajectory::{TrajectoryObserver, TrajectoryWriter, part_path};
+use crate::physics::EngineError;
 use crate::physics::Simulation;
 
 /// Flags of `granular-gas run`.
@@ -56,6 +57,10 @@ impl From<FileError> for Failure {
 impl From<RunError> for Failure {
     fn from(e: RunError) -> Self {
         match e {
+            // refused before anything ran: bad input, not a stopped run
+            RunError::Engine(e @ EngineError::UnstableDriving { .. }) => {
+                Failure::Input(e.to_string())
+            }
             RunError::Engine(e) => Failure::Stopped(e.to_string()),
             other => Failure::Input(other.to_string()),
         }

@@ -12,10 +12,10 @@ use super::cluster_lifetime::lifetime_run;
 use super::distribution::mean_err;
 use super::ensemble::{RunRecord, timelines};
 use super::fig2::t_ratios;
-use crate::analysis::stationarity::stationarity;
 use super::plan::{Budget, Point, base, point};
 use super::plot::{COLORS, Chart, Panel, STROKES, Series};
 use super::{Figure, Reduced};
+use crate::analysis::stationarity::stationarity;
 use crate::physics::Params;
 
 /// The states, with the paper's words for each.
