@@ -8,6 +8,7 @@ use clap::{Args, ValueEnum};
 use super::{Failure, SimArgs};
 use crate::experiment::files;
 use crate::physics::engine::OVERLAP_TOLERANCE;
+use crate::physics::state::OVERLAP_COUNT_LIMIT;
 use crate::picture::{self, ColorMode};
 use crate::render::Gpu;
 use crate::render::color::Palette;
@@ -109,8 +110,13 @@ pub fn snapshot(a: &SnapshotArgs) -> Result<(), Failure> {
             // drawn as they are, but said: a state the engine wrote has none
             let overlaps = state.overlapping_pairs(OVERLAP_TOLERANCE);
             if overlaps > 0 {
+                let at_least = if overlaps >= OVERLAP_COUNT_LIMIT {
+                    "at least "
+                } else {
+                    ""
+                };
                 eprintln!(
-                    "warning: {}: {overlaps} pairs of disks overlap by more than \
+                    "warning: {}: {at_least}{overlaps} pairs of disks overlap by more than \
                      {OVERLAP_TOLERANCE:e} of a diameter (not a state the engine makes); \
                      drawn as they are",
                     path.display()

@@ -5,6 +5,10 @@
 
 use super::params::MAX_DISKS;
 
+/// [`GasState::overlapping_pairs`] stops counting here (a file whose disks
+/// all sit at one place would take N²/2 comparisons).
+pub const OVERLAP_COUNT_LIMIT: usize = 1_000_000;
+
 /// The disks of the periodic square box at one instant.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct GasState {
@@ -88,12 +92,19 @@ impl GasState {
     }
 
     /// Pairs of disks whose centres are closer than a diameter by more
-    /// than `tolerance` diameters, across the periodic boundary, by a cell
-    /// list of cells at least a diameter wide (O(N); [`GasState::check`]
-    /// first). A state the engine wrote has none beyond round-off.
+    /// than `tolerance` diameters, across the periodic boundary, counted up
+    /// to [`OVERLAP_COUNT_LIMIT`], by a cell list of cells at least a
+    /// diameter wide and about one per disk (O(N) for a gas, whatever its
+    /// box; [`GasState::check`] first). A state the engine wrote has none
+    /// beyond round-off.
     pub fn overlapping_pairs(&self, tolerance: f64) -> usize {
         let (l, sigma) = (self.side, self.diameter());
-        let per_side = ((l / sigma).floor() as usize).clamp(1, 4096);
+        let per_disk = (self.positions.len() as f64).sqrt().ceil() as usize;
+        let per_side = match ((l / sigma).floor() as usize).clamp(1, per_disk.max(1)) {
+            // fewer than three cells a side: one cell, every pair compared
+            s if s < 3 => 1,
+            s => s,
+        };
         let cell_of = |x: f64| ((x / l * per_side as f64) as usize).min(per_side - 1);
         let mut cells: Vec<Vec<u32>> = vec![Vec::new(); per_side * per_side];
         for (i, p) in self.positions.iter().enumerate() {
@@ -101,7 +112,7 @@ impl GasState {
         }
         let limit = (sigma * (1.0 - tolerance)).powi(2);
         let mut pairs = 0;
-        let offsets: &[isize] = if per_side >= 3 { &[-1, 0, 1] } else { &[0] };
+        let offsets: &[isize] = if per_side > 1 { &[-1, 0, 1] } else { &[0] };
         for cy in 0..per_side {
             for cx in 0..per_side {
                 let here = &cells[cy * per_side + cx];
@@ -127,6 +138,9 @@ impl GasState {
                                 dx = dx.min(l - dx);
                                 dy = dy.min(l - dy);
                                 pairs += (dx * dx + dy * dy < limit) as usize;
+                                if pairs >= OVERLAP_COUNT_LIMIT {
+                                    return pairs;
+                                }
                             }
                         }
                     }
@@ -169,6 +183,12 @@ mod tests {
         assert_eq!(two([0.99, 0.5]).overlapping_pairs(1e-6), 1);
         assert_eq!(two([0.975, 0.5]).overlapping_pairs(1e-6), 0);
         assert_eq!(two([0.02, 0.5]).overlapping_pairs(1e-6), 1);
+        // a large box and few disks: cells per disk, not per diameter
+        let mut far = two([0.99, 0.5]);
+        far.side = 100.0;
+        far.positions = vec![[0.005, 0.5], [99.99, 0.5], [50.0, 50.0]];
+        far.velocities = vec![[0.0; 2]; 3];
+        assert_eq!(far.overlapping_pairs(1e-6), 1);
         two([0.5, 0.5]).check().unwrap();
         let e = two([1.5, 0.5]).check().unwrap_err();
         assert!(e.contains("disk 1") && e.contains("not in the box"), "{e}");
