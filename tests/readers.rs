@@ -227,3 +227,40 @@ fn the_forging_checksum_is_the_one_checkpoints_carry() {
     assert_eq!(crc32fast_hash(&good[24..]), stored);
     checkpoint::decode(good, Path::new("good")).unwrap();
 }
+
+/// The inputs the fuzz targets found (fuzz/regressions/), through what the
+/// targets do: a checkpoint whose histogram range was empty and one whose
+/// collision pair was not in neighbouring cells (both panicked once), a dump
+/// whose overlap count built a cell list of 6·10⁶ cells.
+#[test]
+fn the_inputs_the_fuzzers_found_give_errors_or_valid_states() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/regressions");
+    for entry in std::fs::read_dir(dir.join("checkpoint")).unwrap() {
+        let data = std::fs::read(entry.unwrap().path()).unwrap();
+        let (mode, rest) = data.split_first().unwrap();
+        let bytes = if *mode == 0 {
+            rest.to_vec()
+        } else {
+            let mut b = checkpoint::MAGIC.to_vec();
+            b.extend_from_slice(&checkpoint::FORMAT_VERSION.to_le_bytes());
+            b.extend_from_slice(&(rest.len() as u64).to_le_bytes());
+            b.extend_from_slice(&crc32fast_hash(rest).to_le_bytes());
+            b.extend_from_slice(rest);
+            b
+        };
+        if let Ok(mut state) = checkpoint::decode(&bytes, Path::new("found")) {
+            for _ in 0..5 {
+                if state.step().is_err() {
+                    break;
+                }
+            }
+        }
+    }
+    for entry in std::fs::read_dir(dir.join("dump")).unwrap() {
+        let path = entry.unwrap().path();
+        let text = String::from_utf8_lossy(&std::fs::read(&path).unwrap()).into_owned();
+        if let Ok(state) = parse_dump(&text, &path) {
+            let _ = state.overlapping_pairs(1e-6);
+        }
+    }
+}

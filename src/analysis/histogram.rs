@@ -220,6 +220,36 @@ impl SegmentedHistogram {
         }
     }
 
+    /// Checks a histogram read from a file (a checkpoint): a finite range
+    /// `lo < hi`, bins between 1 and 10⁶, at most [`SEGMENTS`] segments,
+    /// each over the same range and bins.
+    pub fn check(&self) -> Result<(), String> {
+        let range = self.lo.is_finite() && self.hi.is_finite() && self.lo < self.hi;
+        if !range || !(1..=1_000_000).contains(&self.bins) || self.groups_per_segment == 0 {
+            return Err(format!(
+                "the velocity histogram over [{}, {}) m/s in {} bins is not one a run makes",
+                self.lo, self.hi, self.bins
+            ));
+        }
+        if self.segments.len() > SEGMENTS {
+            return Err(format!(
+                "the velocity histogram has {} segments, at most {SEGMENTS}",
+                self.segments.len()
+            ));
+        }
+        for (h, _) in &self.segments {
+            let (lo, _) = h.edges(0);
+            if h.counts.len() != self.bins
+                || lo != self.lo
+                || h.hi != self.hi
+                || !h.per_unit.is_finite()
+            {
+                return Err("a segment of the velocity histogram has another range or bins".into());
+            }
+        }
+        Ok(())
+    }
+
     /// Begins the next group: the histogram and moments its samples go to.
     pub fn start_group(&mut self) -> (&mut Histogram, &mut Moments) {
         if self.groups.is_multiple_of(self.groups_per_segment) {

@@ -391,6 +391,9 @@ impl RunState<Simulation> {
                 self.times.len()
             ));
         }
+        if let Some(h) = &self.velocities {
+            h.check()?;
+        }
         if self.ode.len() != self.times.len() + 1 {
             return Err(format!(
                 "it holds {} mean-field values for {} sample times",

@@ -405,7 +405,16 @@ impl Simulation {
     /// image just collided with: any other is two cells away, out of reach
     /// until one of them crosses a cell).
     fn predict_partners(&mut self, i: usize, j: usize) {
-        if self.cells.per_side() < 5 {
+        // Two disks in contact are in neighbouring cells; a pair that is
+        // not (only a state read from a forged file makes one) gets the
+        // separate predictions, which assume nothing about the cells.
+        let k = self.cells.per_side();
+        let near = |a: u16, b: u16| {
+            let d = a.abs_diff(b) as usize;
+            d <= 1 || d + 1 == k
+        };
+        let (ci, cj) = (self.disks[i].cell, self.disks[j].cell);
+        if k < 5 || !(near(ci[0], cj[0]) && near(ci[1], cj[1])) {
             self.predict(i, j as u32);
             self.predict(j, i as u32);
             return;

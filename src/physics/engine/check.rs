@@ -119,6 +119,59 @@ impl Simulation {
             }
         }
         self.queue.check(n, self.time, tolerance)?;
+        // no disk leaves its cell before its next event: its event time is
+        // not after the time it reaches its cell's edge (a crossing is an
+        // event), so the neighbour scans see every disk where its cell says
+        for (i, d) in self.disks.iter().enumerate() {
+            let mut exit = f64::INFINITY;
+            for (axis, c) in [d.cell[0] as usize, d.cell[1] as usize]
+                .into_iter()
+                .enumerate()
+            {
+                let (lo, hi) = self.cells.bounds(c);
+                let v = d.vel[axis];
+                let edge = if v > 0.0 { hi + slack } else { lo - slack };
+                if v != 0.0 {
+                    exit = exit.min(d.t + (edge - d.pos[axis]) / v);
+                }
+            }
+            let next = self.queue.time(i);
+            if next > exit + tolerance {
+                return Err(format!(
+                    "disk {}: its next event at {next} s is after it leaves its cell at {exit} s",
+                    self.identity[i]
+                ));
+            }
+        }
+        // every prediction still in force is a contact: at its time the two
+        // disks, moved on from their own times, are one diameter apart
+        for i in 0..n {
+            let p = self.queue.payload(i);
+            let j = p.partner as usize;
+            if !p.collision.is_finite() || j >= n || self.disks[j].events != p.partner_events {
+                continue;
+            }
+            let at = |d: &crate::physics::disk::Disk, axis: usize| {
+                d.pos[axis] + d.vel[axis] * (p.collision - d.t)
+            };
+            let (a, b) = (&self.disks[i], &self.disks[j]);
+            let mut d2 = 0.0;
+            for axis in 0..2 {
+                let d = (at(a, axis) - at(b, axis)).rem_euclid(g.side);
+                let d = d.min(g.side - d);
+                d2 += d * d;
+            }
+            if !((d2.sqrt() / sigma) - 1.0).abs().le(&1e-6) || p.collision < self.time - tolerance {
+                return Err(format!(
+                    "disk {}'s predicted collision with disk {} at {} s is no contact \
+                     (the centres {} diameters apart then)",
+                    self.identity[i],
+                    self.identity[j],
+                    p.collision,
+                    d2.sqrt() / sigma
+                ));
+            }
+        }
         let in_range = (0.0..=1.0).contains(&self.restitution) && self.t_c.is_finite();
         if !(in_range && self.t_c >= 0.0) {
             return Err(format!(
@@ -236,8 +289,38 @@ mod tests {
                 d.t = target.t;
                 d.cell = target.cell;
                 d.slot = new_slot;
+                // as the engine does when a disk changes: the predictions
+                // on it go stale, its own is made again (none here)
+                d.events += 1;
+                let none = crate::physics::queue::Payload {
+                    collision: f64::INFINITY,
+                    partner: u32::MAX,
+                    partner_events: 0,
+                };
+                let now = s.time;
+                s.queue.update(b, now, &none);
             },
             "overlap",
+        );
+        // a prediction that is no contact (a forged collision time)
+        damaged(
+            &|s| {
+                let (i, j) = (0..s.disks.len())
+                    .map(|i| (i, s.queue.payload(i)))
+                    .find(|(_, p)| {
+                        p.collision.is_finite()
+                            && p.partner != u32::MAX
+                            && s.disks[p.partner as usize].events == p.partner_events
+                    })
+                    .unwrap();
+                let forged = crate::physics::queue::Payload {
+                    collision: j.collision + 1.0,
+                    ..j
+                };
+                let t = s.queue.time(i).min(forged.collision);
+                s.queue.update(i, t, &forged);
+            },
+            "no contact",
         );
     }
 }
