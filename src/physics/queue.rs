@@ -467,9 +467,10 @@ impl EventQueue {
                     "disk {i}'s predicted partner {partner} is not a disk"
                 ));
             }
-            if self.payload(i).collision.is_nan() {
+            let collision = self.payload(i).collision;
+            if collision.is_nan() || (partner == u32::MAX && collision.is_finite()) {
                 return Err(format!(
-                    "disk {i}'s predicted collision time is not a number"
+                    "disk {i}'s predicted collision at {collision} s has no partner or no time"
                 ));
             }
         }
