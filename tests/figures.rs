@@ -338,3 +338,62 @@ fn legend_covers_no_data_in_any_figure() {
     assert!(legends >= 15, "only {legends} legends drawn");
     assert!(plots >= 15, "only {plots} panels with axes");
 }
+
+/// The runaway figure's reducer on records with known answers: runs that
+/// pass the runaway limit at known times give their mean and standard
+/// error, a point where one run did not gives no time, and the late
+/// heating factor is the mean of the last quarter of the samples.
+#[test]
+fn the_runaway_times_and_factors_are_those_of_the_records() {
+    let figure = granular_gas::figures::find("runaway").unwrap();
+    let points = figure.points(Budget::uniform(3));
+    let record = |p: &Point, replica: usize, away: Option<f64>, factor: f64| {
+        let t0 = p.params.t0.unwrap();
+        let samples = 101;
+        let trace: Vec<[f64; 2]> = (0..samples)
+            .map(|k| [k as f64 * 1e-3, t0 * (1.0 + k as f64 * 1e-3)])
+            .chain(away.map(|t| [t, 1e4 * t0]))
+            .collect();
+        RunRecord {
+            key: p.key(),
+            replica,
+            runaway_at_s: away,
+            heating_factor: vec![factor; samples],
+            loss_factor: vec![Some(1.0); samples],
+            trace,
+            ..synthetic(1.0, 1.0, 10, replica as u64, 4.0)
+        }
+    };
+    let away = [0.2, 0.3, 0.4];
+    let all: Vec<RunRecord> = away
+        .iter()
+        .enumerate()
+        .map(|(k, &t)| record(&points[0], k, Some(t), 2.0))
+        .collect();
+    let some: Vec<RunRecord> = (0..3)
+        .map(|k| record(&points[1], k, (k > 0).then_some(0.5), 1.5))
+        .collect();
+    let runs = vec![
+        (&points[0], all.iter().collect()),
+        (&points[1], some.iter().collect()),
+    ];
+    let reduced = figure.reduce(&runs).unwrap();
+    let mut lines = reduced.csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let col = |row: &Vec<&str>, name: &str| -> f64 {
+        row[header.iter().position(|h| *h == name).unwrap()]
+            .parse()
+            .unwrap()
+    };
+    assert_eq!(col(&rows[0], "ran_away"), 3.0);
+    assert!((col(&rows[0], "runaway_time_mean_s") - 0.3).abs() < 1e-12);
+    // the standard error of 0.2, 0.3, 0.4: 0.1 / √3
+    assert!((col(&rows[0], "runaway_time_err_s") - 0.1 / 3f64.sqrt()).abs() < 1e-12);
+    assert!((col(&rows[0], "heating_factor_late") - 2.0).abs() < 1e-12);
+    assert_eq!(col(&rows[1], "ran_away"), 2.0);
+    assert!(col(&rows[1], "runaway_time_mean_s").is_nan());
+    assert!((col(&rows[1], "heating_factor_late") - 1.5).abs() < 1e-12);
+    // Eq. 3 with the closure: H_dr = 0.3 G_r A at δ = 3/2 cools, no time
+    assert!(col(&rows[0], "eq3_runaway_time_s").is_nan());
+}
