@@ -379,6 +379,23 @@ impl RunState<Simulation> {
                 want.radius
             ));
         }
+        // the settings a run of these parameters switches on (a run changes
+        // none of them; the window's live changes make no checkpoints)
+        let on = self.sim.settings();
+        let want = Settings::new(p, 1.0);
+        if on.restitution != want.restitution || on.t_c != want.t_c || on.driving != want.driving {
+            return Err(format!(
+                "its gas is switched on with restitution {}, TC duration {} s and driving {:?}, \
+                 its parameters say {}, {} s and {:?}",
+                on.restitution, on.t_c, on.driving, want.restitution, want.t_c, want.driving
+            ));
+        }
+        if !(on.runaway_limit.is_finite() && on.runaway_limit > 0.0) {
+            return Err(format!(
+                "its runaway limit {} is not a finite positive temperature",
+                on.runaway_limit
+            ));
+        }
         self.sim.check_state()?;
         let increasing = self.times.windows(2).all(|w| w[0] < w[1]);
         if !self.times.iter().all(|t| t.is_finite() && *t > 0.0) || !increasing {

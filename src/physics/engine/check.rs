@@ -192,9 +192,13 @@ impl Simulation {
             if !ok {
                 return Err(format!("the driving {d:?} is not finite and positive"));
             }
-            if !(self.next_kick.is_finite() && self.next_kick >= self.time - tolerance) {
+            let within_a_period = self.next_kick <= self.time + d.period * (1.0 + 1e-9) + tolerance;
+            if !(self.next_kick.is_finite()
+                && self.next_kick >= self.time - tolerance
+                && within_a_period)
+            {
                 return Err(format!(
-                    "the next kick at {} s is not after the clock {} s",
+                    "the next kick at {} s is not within one period after the clock {} s",
                     self.next_kick, self.time
                 ));
             }
