@@ -231,6 +231,17 @@ impl SegmentedHistogram {
                 self.lo, self.hi, self.bins
             ));
         }
+        // one segment per `groups_per_segment` groups begun, the last one
+        // open (`start_group` adds to it)
+        let segments = self.groups.div_ceil(self.groups_per_segment);
+        if !self.groups_per_segment.is_power_of_two() || self.segments.len() != segments {
+            return Err(format!(
+                "the velocity histogram holds {} segments for {} groups of {} (expected {segments})",
+                self.segments.len(),
+                self.groups,
+                self.groups_per_segment
+            ));
+        }
         if self.segments.len() > SEGMENTS {
             return Err(format!(
                 "the velocity histogram has {} segments, at most {SEGMENTS}",
