@@ -327,7 +327,9 @@ impl Simulation {
     #[inline]
     fn disk_event(&mut self, i: usize, t_event: f64) {
         let p = self.queue.payload(i);
-        if p.collision == t_event {
+        // (a prediction always has a partner; only a state read from a
+        // forged file could queue one without, and it is no collision)
+        if p.collision == t_event && p.partner != u32::MAX {
             let j = p.partner as usize;
             if self.disks[j].events == p.partner_events {
                 self.collision(i, j);
