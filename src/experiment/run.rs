@@ -390,10 +390,23 @@ impl RunState<Simulation> {
                 on.restitution, on.t_c, on.driving, want.restitution, want.t_c, want.driving
             ));
         }
-        if !(on.runaway_limit.is_finite() && on.runaway_limit > 0.0) {
+        // the limit switch-on set from the temperature then (the trace's
+        // first row), and the gas below it, as a run that goes on is
+        let limit = self
+            .trace
+            .first()
+            .map(|row| Settings::new(p, row.temperature).runaway_limit);
+        let t_now = self.sim.temperature();
+        // (to round-off: the running and the summed kinetic energy)
+        let same = limit.is_some_and(|l| (l - on.runaway_limit).abs() <= 1e-9 * l);
+        let below = t_now <= on.runaway_limit;
+        if !same || !below {
             return Err(format!(
-                "its runaway limit {} is not a finite positive temperature",
-                on.runaway_limit
+                "its runaway limit {} or its temperature {t_now} is not one of a run started at \
+                 T = {:?} (limit {:?})",
+                on.runaway_limit,
+                self.trace.first().map(|row| row.temperature),
+                limit
             ));
         }
         self.sim.check_state()?;
