@@ -281,6 +281,28 @@ pub struct Panel {
     pub series: Vec<Series>,
 }
 
+impl Panel {
+    /// A chart titled `title` with axis labels `x_label`, `y_label`, log
+    /// axes where `(log_x, log_y)` say, and `series` in it.
+    pub fn new(
+        title: &'static str,
+        (x_label, y_label): (&'static str, &'static str),
+        (log_x, log_y): (bool, bool),
+        series: Vec<Series>,
+    ) -> Self {
+        Panel {
+            chart: Chart {
+                title,
+                x_label,
+                y_label,
+                log_x,
+                log_y,
+            },
+            series,
+        }
+    }
+}
+
 /// A rectangle of pixels, `[x0, x1) × [y0, y1)` from the image's top left.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Rect {

@@ -22,7 +22,7 @@ use super::distribution::mean_err;
 use super::ensemble::RunRecord;
 use super::output::number;
 use super::plan::{Budget, Point, base, point};
-use super::plot::{COLORS, Chart, Panel, Series};
+use super::plot::{COLORS, Panel, Series};
 use super::{Figure, Reduced};
 use crate::physics::Params;
 use crate::physics::settings::RUNAWAY_FACTOR;
@@ -231,15 +231,8 @@ impl Figure for Runaway {
             vec![(0.0, 1.0), (T_END, 1.0)],
             COLORS[6],
         ));
-        let panel = |title, x_label, y_label, log_y, series| Panel {
-            chart: Chart {
-                title,
-                x_label,
-                y_label,
-                log_x: false,
-                log_y,
-            },
-            series,
+        let panel = |title, x_label, y_label, log_y, series| {
+            Panel::new(title, (x_label, y_label), (false, log_y), series)
         };
         Ok(Reduced {
             csv,

@@ -14,7 +14,7 @@ use super::ensemble::{RunRecord, Steadiness};
 use super::fig2::t_ratios;
 use super::output::number;
 use super::plan::{Budget, Point, base, point, steady_run};
-use super::plot::{COLORS, Chart, Fill, MARKERS, Panel, Series, grade_legend};
+use super::plot::{COLORS, Fill, MARKERS, Panel, Series, grade_legend};
 use super::states::singular_driving;
 use super::{Curves, Figure, Reduced};
 use crate::analysis::fit::at_search_bound;
@@ -137,15 +137,8 @@ impl Figure for VFloor {
             out.extend(grades);
             out
         };
-        let panel = |title, y_label, log_y, series| Panel {
-            chart: Chart {
-                title,
-                x_label: "v_floor (m/s)",
-                y_label,
-                log_x: true,
-                log_y,
-            },
-            series,
+        let panel = |title, y_label, log_y, series| {
+            Panel::new(title, ("v_floor (m/s)", y_label), (true, log_y), series)
         };
         Ok(Reduced {
             csv,
