@@ -256,34 +256,39 @@ fn bad_checkpoints_and_contradicting_flags_are_refused_and_change_nothing() {
     assert!(err.contains("--r 0.5") && err.contains("0.9"), "{err}");
     assert!(!dump.exists());
     assert_eq!(std::fs::read(&ckpt).unwrap(), good);
-    // a --trajectory that is some other text is refused and left whole
+    // a --trajectory the resumed run must not go on with is refused, left
+    // whole, and no output or .part file is made
+    let refused = |trajectory: &Path, said: &[&str]| {
+        let before = std::fs::read(trajectory).unwrap();
+        let o = granular_gas(&[
+            "run",
+            "--resume",
+            s(&ckpt),
+            "--trajectory",
+            s(trajectory),
+            "--every",
+            "0.5",
+            "--dump",
+            s(&dump),
+        ]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{err}");
+        for words in said {
+            assert!(err.contains(words), "{words:?} not in {err}");
+        }
+        assert_eq!(
+            std::fs::read(trajectory).unwrap(),
+            before,
+            "the file was changed"
+        );
+        assert!(!granular_gas::experiment::trajectory::part_path(trajectory).exists());
+        assert!(!dump.exists());
+    };
+    // some other text
     let notes = dir.join("notes.txt");
-    let text = b"my notes on the run\nnothing here is a frame\n".to_vec();
-    std::fs::write(&notes, &text).unwrap();
-    let o = granular_gas(&[
-        "run",
-        "--resume",
-        s(&ckpt),
-        "--trajectory",
-        s(&notes),
-        "--every",
-        "0.5",
-        "--dump",
-        s(&dump),
-    ]);
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(
-        err.contains("notes.txt") && err.contains("no extended-XYZ frame"),
-        "{err}"
-    );
-    assert_eq!(
-        std::fs::read(&notes).unwrap(),
-        text,
-        "the notes were changed"
-    );
-    assert!(!dump.exists());
-    // a trajectory of another gas is not gone on with, and left whole
+    std::fs::write(&notes, b"my notes on the run\nnothing here is a frame\n").unwrap();
+    refused(&notes, &["notes.txt", "no extended-XYZ frame"]);
+    // a trajectory of another gas
     let other = dir.join("other.xyz");
     let o = granular_gas(&[
         "run",
@@ -297,27 +302,7 @@ fn bad_checkpoints_and_contradicting_flags_are_refused_and_change_nothing() {
         "0.5",
     ]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let other_text = std::fs::read(&other).unwrap();
-    let o = granular_gas(&[
-        "run",
-        "--resume",
-        s(&ckpt),
-        "--trajectory",
-        s(&other),
-        "--every",
-        "0.5",
-        "--dump",
-        s(&dump),
-    ]);
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(2), "{err}");
-    assert!(
-        err.contains("holds 100 disks") && err.contains("not this run's trajectory"),
-        "{err}"
-    );
-    assert_eq!(std::fs::read(&other).unwrap(), other_text);
-    assert!(!granular_gas::experiment::trajectory::part_path(&other).exists());
-    assert!(!dump.exists());
+    refused(&other, &["holds 100 disks", "not this run's trajectory"]);
     // the same preset and overrides as the checkpoint's run: no contradiction
     let o = granular_gas(&[
         "run",
