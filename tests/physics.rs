@@ -690,3 +690,33 @@ fn monte_carlo_start_is_the_hard_disk_fluid() {
         "{got} collisions in one mean free time against Enskog's {expected}"
     );
 }
+
+#[test]
+fn a_run_cut_into_stretches_is_the_run_in_one_stretch_bit_for_bit() {
+    // Where a caller stops the engine (samples, frames, a script's
+    // `advance`) must not change what it computes: the same events, the
+    // same round-off. An elastic gas (no kicks) and the driven Fig. 3 gas
+    // (kicks between the stretches' ends), each to the same end in one
+    // call and in about a thousand.
+    use granular_gas::experiment::live_gas::LiveGas;
+    for (name, t_end, pieces) in [("elastic", 1.5, 1500), ("fig3", 30.0, 977)] {
+        let p = preset(name);
+        let mut whole = LiveGas::new(&p).unwrap();
+        let mut cut = LiveGas::new(&p).unwrap();
+        whole.advance_to(t_end).unwrap();
+        for k in 1..=pieces {
+            cut.advance_to(t_end * k as f64 / pieces as f64).unwrap();
+        }
+        assert!(
+            whole.collisions() > 100_000,
+            "{name}: {}",
+            whole.collisions()
+        );
+        assert_eq!(whole.collisions(), cut.collisions(), "{name}");
+        assert_eq!(
+            whole.simulation().state(),
+            cut.simulation().state(),
+            "{name}"
+        );
+    }
+}

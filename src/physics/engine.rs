@@ -308,6 +308,7 @@ impl Simulation {
                     break;
                 }
                 self.time = t_event;
+                self.queue.count_event();
                 self.disk_event(i, t_event);
                 self.watch_for_collapse()?;
                 if self.tallies.counts.collisions >= self.reorder_at {

@@ -252,10 +252,13 @@ impl EventQueue {
     }
 
     /// The earliest `(time, disk)`, or `(∞, 0)` when no disk has an event
-    /// (the tests' [`EventQueue::peek_with`] without prefetching).
+    /// (the tests' [`EventQueue::peek_with`] without prefetching, the
+    /// event then counted as taken, as the engine does).
     #[cfg(test)]
     fn peek(&mut self) -> (f64, usize) {
-        self.peek_with(|_, _| {})
+        let top = self.peek_with(|_, _| {});
+        self.count_event();
+        top
     }
 
     /// [`EventQueue::peek`], calling `touch(disk, partner)` for the other
@@ -263,7 +266,6 @@ impl EventQueue {
     /// come soon, with their payloads' partners (to prefetch their data).
     #[inline]
     pub fn peek_with(&mut self, mut touch: impl FnMut(usize, u32)) -> (f64, usize) {
-        self.year_events += 1;
         let end = self.end();
         loop {
             let mut k = self.words[self.head(self.current)];
@@ -295,6 +297,16 @@ impl EventQueue {
                 return (f64::INFINITY, 0);
             }
         }
+    }
+
+    /// Counts an event taken from the top of the queue (the width of the
+    /// next year is tuned to the events of this one). Counted where an event
+    /// is processed, not where the queue is peeked: a peek that finds the
+    /// next event beyond a stop (the end of [`crate::physics::Simulation::advance_to`])
+    /// takes none, so a run goes the same however it is cut into stretches.
+    #[inline]
+    pub fn count_event(&mut self) {
+        self.year_events += 1;
     }
 
     /// Sets disk `i`'s next event to time `t` (s, not before the last
@@ -467,10 +479,15 @@ impl EventQueue {
                     "disk {i}'s predicted partner {partner} is not a disk"
                 ));
             }
-            let collision = self.payload(i).collision;
-            if collision.is_nan() || (partner == u32::MAX && collision.is_finite()) {
+            // a collision has a time and a partner; none is (∞, none, 0)
+            let p = self.payload(i);
+            let none = p.collision == f64::INFINITY && partner == u32::MAX && p.partner_events == 0;
+            let collision = p.collision.is_finite() && partner != u32::MAX;
+            if !(none || collision) {
                 return Err(format!(
-                    "disk {i}'s predicted collision at {collision} s has no partner or no time"
+                    "disk {i}'s predicted collision at {} s (partner {partner}, its event {}) \
+                     has no partner or no time",
+                    p.collision, p.partner_events
                 ));
             }
         }
@@ -478,6 +495,13 @@ impl EventQueue {
             return Err(format!(
                 "the event queue counts {} events in its buckets and holds {in_buckets}",
                 self.in_buckets
+            ));
+        }
+        // a queue found empty stays so until an event is queued
+        let queued = seen.iter().filter(|&&s| s).count();
+        if self.exhausted && queued > 0 {
+            return Err(format!(
+                "the event queue is marked empty and holds {queued} events"
             ));
         }
         Ok(())

@@ -143,6 +143,21 @@ impl Simulation {
                 ));
             }
         }
+        // a disk's event is the earlier of its predicted collision and its
+        // crossing: never after the collision, which is not in the past
+        for i in 0..n {
+            let p = self.queue.payload(i);
+            let queued = self.queue.time(i);
+            if p.collision.is_finite()
+                && (queued > p.collision || p.collision < self.time - tolerance)
+            {
+                return Err(format!(
+                    "disk {}: its predicted collision at {} s is before its queued event at \
+                     {queued} s or before the present {} s",
+                    self.identity[i], p.collision, self.time
+                ));
+            }
+        }
         // every prediction still in force is a contact: at its time the two
         // disks, moved on from their own times, are one diameter apart
         for i in 0..n {
