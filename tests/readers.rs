@@ -229,14 +229,16 @@ fn the_forging_checksum_is_the_one_checkpoints_carry() {
 }
 
 /// The inputs the fuzz targets found (fuzz/regressions/), through what the
-/// targets do: a checkpoint whose histogram range was empty and one whose
-/// collision pair was not in neighbouring cells (both panicked once), a dump
-/// whose overlap count built a cell list of 6·10⁶ cells.
+/// targets do: checkpoints that panicked once (an empty histogram range, a
+/// collision pair not in neighbouring cells, ...) or ran without end (a
+/// sample time beyond the end), a dump whose overlap count built a cell list
+/// of 6·10⁶ cells.
 #[test]
 fn the_inputs_the_fuzzers_found_give_errors_or_valid_states() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/regressions");
     for entry in std::fs::read_dir(dir.join("checkpoint")).unwrap() {
-        let data = std::fs::read(entry.unwrap().path()).unwrap();
+        let path = entry.unwrap().path();
+        let data = std::fs::read(&path).unwrap();
         let (mode, rest) = data.split_first().unwrap();
         let bytes = if *mode == 0 {
             rest.to_vec()
@@ -248,7 +250,23 @@ fn the_inputs_the_fuzzers_found_give_errors_or_valid_states() {
             b.extend_from_slice(rest);
             b
         };
-        if let Ok(mut state) = checkpoint::decode(&bytes, Path::new("found")) {
+        let decoded = checkpoint::decode(&bytes, Path::new("found"));
+        let refused = [
+            // ran for ever towards its 5th sample at 9·10³⁰⁶ s
+            "sample-time-beyond-end",
+            // overflowed a difference of counts
+            "tallies-ahead-of-engine",
+            // queued a collision after its time, and ran back in time for ever
+            "collision-queued-after-its-time",
+            // marked empty while holding events: a debug assertion
+            "queue-empty-but-holding",
+        ];
+        if refused.iter().any(|name| path.ends_with(name)) {
+            // each passed every check once (the unit tests of the checks
+            // try each rule alone)
+            assert!(decoded.is_err(), "{path:?} decoded");
+        }
+        if let Ok(mut state) = decoded {
             for _ in 0..5 {
                 if state.step().is_err() {
                     break;

@@ -38,10 +38,12 @@ pub enum CheckpointError {
     #[error(transparent)]
     File(#[from] FileError),
     /// Not a granular-gas checkpoint at all.
-    #[error("{path}: not a granular-gas checkpoint (no GGCHKPT header)")]
+    #[error("{path}: not a granular-gas checkpoint (no {expected} header)")]
     NotACheckpoint {
         /// The file.
         path: PathBuf,
+        /// The magic (or magics) looked for.
+        expected: String,
     },
     /// Written by another format version.
     #[error(
@@ -97,20 +99,35 @@ pub enum CheckpointError {
 /// The bytes of a checkpoint of `state`.
 pub fn encode(state: &RunState) -> Vec<u8> {
     let payload = postcard::to_stdvec(state).expect("a run state always encodes");
+    container(MAGIC, &payload)
+}
+
+/// `payload` in the checkpoint container: `magic`, [`FORMAT_VERSION`],
+/// length, CRC-32, payload (the layout above; a saved live gas uses it
+/// with its own magic).
+pub fn container(magic: &[u8; 8], payload: &[u8]) -> Vec<u8> {
     let mut out = Vec::with_capacity(HEADER + payload.len());
-    out.extend_from_slice(MAGIC);
+    out.extend_from_slice(magic);
     out.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
     out.extend_from_slice(&(payload.len() as u64).to_le_bytes());
-    out.extend_from_slice(&crc32fast::hash(&payload).to_le_bytes());
-    out.extend_from_slice(&payload);
+    out.extend_from_slice(&crc32fast::hash(payload).to_le_bytes());
+    out.extend_from_slice(payload);
     out
 }
 
-/// Decodes checkpoint `bytes` read from `path` (for messages).
-pub fn decode(bytes: &[u8], path: &Path) -> Result<RunState, CheckpointError> {
+/// The payload of container `bytes` that starts with `magic`, read from
+/// `path` (for messages): its version, length and checksum checked.
+pub fn payload<'a>(
+    bytes: &'a [u8],
+    magic: &[u8; 8],
+    path: &Path,
+) -> Result<&'a [u8], CheckpointError> {
     let path_buf = || path.to_path_buf();
-    if bytes.len() < 8 || &bytes[..8] != MAGIC {
-        return Err(CheckpointError::NotACheckpoint { path: path_buf() });
+    if bytes.len() < 8 || &bytes[..8] != magic {
+        return Err(CheckpointError::NotACheckpoint {
+            path: path_buf(),
+            expected: String::from_utf8_lossy(magic).trim_end().to_string(),
+        });
     }
     if bytes.len() < HEADER {
         return Err(CheckpointError::Truncated {
@@ -134,7 +151,7 @@ pub fn decode(bytes: &[u8], path: &Path) -> Result<RunState, CheckpointError> {
         return Err(CheckpointError::Truncated {
             path: path_buf(),
             found: bytes.len(),
-            expected: HEADER + length,
+            expected: HEADER.saturating_add(length),
         });
     }
     let payload = &payload[..length];
@@ -146,6 +163,13 @@ pub fn decode(bytes: &[u8], path: &Path) -> Result<RunState, CheckpointError> {
             expected: stored,
         });
     }
+    Ok(payload)
+}
+
+/// Decodes checkpoint `bytes` read from `path` (for messages).
+pub fn decode(bytes: &[u8], path: &Path) -> Result<RunState, CheckpointError> {
+    let path_buf = || path.to_path_buf();
+    let payload = payload(bytes, MAGIC, path)?;
     let state: RunState = postcard::from_bytes(payload).map_err(|e| CheckpointError::Decode {
         path: path_buf(),
         reason: e.to_string(),

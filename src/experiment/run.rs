@@ -334,19 +334,54 @@ pub struct RunState<D: Dynamics = Simulation> {
     structure: StructureScratch,
 }
 
+/// `params` validated, with a driving that has a steady state (δ < 3/2),
+/// and resolved: what a steady-state run or a live gas starts from.
+pub(crate) fn resolved_steady(params: &Params) -> Result<Params, RunError> {
+    params.validate()?;
+    if params.is_runaway_driving() {
+        return Err(EngineError::UnstableDriving {
+            delta: params.delta,
+        }
+        .into());
+    }
+    Ok(resolved(params))
+}
+
+/// Whether `sim` is the gas of `p`: its box, radius and number of disks,
+/// and the settings switched on (restitution, TC duration, driving) those
+/// that `p` switches on. The message names the values.
+pub(crate) fn gas_of_params(sim: &Simulation, p: &Params) -> Result<(), String> {
+    let (g, want) = (sim.geometry(), p.geometry());
+    if g != want || sim.len() != p.n {
+        return Err(format!(
+            "its gas ({} disks, box {} m, radius {} m) is not the one of its parameters \
+             ({} disks, box {} m, radius {} m)",
+            sim.len(),
+            g.side,
+            g.radius,
+            p.n,
+            want.side,
+            want.radius
+        ));
+    }
+    let on = sim.settings();
+    let want = Settings::new(p, 1.0);
+    if on.restitution != want.restitution || on.t_c != want.t_c || on.driving != want.driving {
+        return Err(format!(
+            "its gas is switched on with restitution {}, TC duration {} s and driving {:?}, \
+             its parameters say {}, {} s and {:?}",
+            on.restitution, on.t_c, on.driving, want.restitution, want.t_c, want.driving
+        ));
+    }
+    Ok(())
+}
+
 impl RunState<Simulation> {
     /// Builds, equilibrates and switches on the event-driven gas of
     /// `params`.
     pub fn start(params: &Params, progress: &mut dyn FnMut(Progress)) -> Result<Self, RunError> {
         let started = Instant::now();
-        params.validate()?;
-        if params.is_runaway_driving() {
-            return Err(EngineError::UnstableDriving {
-                delta: params.delta,
-            }
-            .into());
-        }
-        let params = resolved(params);
+        let params = resolved_steady(params)?;
         let (sim, start) = initial_simulation(&params)?;
         Self::start_with(params, start, sim, started, progress)
     }
@@ -367,29 +402,10 @@ impl RunState<Simulation> {
                 p.delta
             ));
         }
-        let (g, want) = (self.sim.geometry(), p.geometry());
-        if g != want || self.sim.len() != p.n {
-            return Err(format!(
-                "its gas ({} disks, box {} m, radius {} m) is not the one of its parameters                  ({} disks, box {} m, radius {} m)",
-                self.sim.len(),
-                g.side,
-                g.radius,
-                p.n,
-                want.side,
-                want.radius
-            ));
-        }
-        // the settings a run of these parameters switches on (a run changes
-        // none of them; the window's live changes make no checkpoints)
+        // (a run changes none of its settings; the window's live changes
+        // make no checkpoints)
+        gas_of_params(&self.sim, p)?;
         let on = self.sim.settings();
-        let want = Settings::new(p, 1.0);
-        if on.restitution != want.restitution || on.t_c != want.t_c || on.driving != want.driving {
-            return Err(format!(
-                "its gas is switched on with restitution {}, TC duration {} s and driving {:?}, \
-                 its parameters say {}, {} s and {:?}",
-                on.restitution, on.t_c, on.driving, want.restitution, want.t_c, want.driving
-            ));
-        }
         // the limit switch-on set from the temperature then (the trace's
         // first row), and the gas below it, as a run that goes on is
         let limit = self
@@ -410,6 +426,21 @@ impl RunState<Simulation> {
             ));
         }
         self.sim.check_state()?;
+        // readings of the engine's running sums: switch-on, then the last
+        // sample and the last structure measurement, then now
+        let now = self.sim.tallies();
+        let readings = [
+            ("switch-on", self.on, self.last),
+            ("switch-on", self.on, self.structure_at),
+            ("the last sample", self.last, now),
+            ("the last structure measurement", self.structure_at, now),
+        ];
+        if let Some((name, _, _)) = readings.iter().find(|(_, a, b)| !a.precedes(b)) {
+            return Err(format!(
+                "its running sums at {name} are not an earlier reading of its engine's \
+                 (a count larger, or a sum larger or not finite)"
+            ));
+        }
         let increasing = self.times.windows(2).all(|w| w[0] < w[1]);
         if !self.times.iter().all(|t| t.is_finite() && *t > 0.0) || !increasing {
             return Err("its sample times are not finite, positive and increasing".into());
@@ -419,6 +450,35 @@ impl RunState<Simulation> {
                 "its next sample {} is past its {} sample times, or its trace is empty",
                 self.next,
                 self.times.len()
+            ));
+        }
+        // Sample k (from 1) is at k·dt, or at the end where that is sooner
+        // (an end the run has since extended past leaves its last sample
+        // off the grid, earlier): never later.
+        let dt = p.sample_interval();
+        if let Some((k, &t)) = self
+            .times
+            .iter()
+            .enumerate()
+            .find(|&(k, &t)| t > ((k + 1) as f64 * dt).min(p.t_end))
+        {
+            return Err(format!(
+                "its sample {} is at t = {t} s, past {} s (its sample interval {dt} s times {}, \
+                 or its end {} s)",
+                k + 1,
+                ((k + 1) as f64 * dt).min(p.t_end),
+                k + 1,
+                p.t_end
+            ));
+        }
+        let (after, before) = (
+            self.next.checked_sub(1).map_or(0.0, |k| self.times[k]),
+            self.times.get(self.next).copied().unwrap_or(f64::INFINITY),
+        );
+        let t = self.sim.time();
+        if !(after <= t && t <= before) {
+            return Err(format!(
+                "its gas is at t = {t} s, outside its samples' interval [{after}, {before}] s"
             ));
         }
         if let Some(h) = &self.velocities {
@@ -532,6 +592,12 @@ impl<D: Dynamics> RunState<D> {
             p.t_end = self.extension.requested_t_end;
         }
         p
+    }
+
+    /// The parameters, the engine and its sums at switch-on: the gas
+    /// without the protocol ([`crate::experiment::live_gas::LiveGas`]).
+    pub fn into_gas(self) -> (Params, D, D::Tallies) {
+        (self.params, self.sim, self.on)
     }
 
     /// Time of the next sample, if any is left.
@@ -772,4 +838,54 @@ pub fn run(params: &Params, progress: &mut dyn FnMut(Progress)) -> Result<RunOut
     let mut state = RunState::start(params, progress)?;
     state.drive(&mut [], progress)?;
     Ok(state.finish())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::physics::Preset;
+
+    /// A run of 100 disks of the Fig. 3 gas after two samples.
+    fn running() -> RunState {
+        let p = Params {
+            n: 100,
+            t_end: 0.4,
+            ..Preset::find("fig3").unwrap().params()
+        };
+        let mut state = RunState::start(&p, &mut |_| {}).unwrap();
+        state.step().unwrap();
+        state.step().unwrap();
+        state
+    }
+
+    #[test]
+    fn a_run_state_passes_its_check_and_each_forged_part_fails_it() {
+        let state = running();
+        assert_eq!(state.check(), Ok(()));
+
+        // a sample beyond k·dt: a run would advance towards it for ever
+        let mut forged = running();
+        let last = forged.times.len() - 1;
+        forged.times[last] = 9e306;
+        let reason = forged.check().unwrap_err();
+        assert!(reason.contains(&format!("sample {}", last + 1)), "{reason}");
+
+        // the gas outside its samples' interval
+        let mut forged = running();
+        forged.next = 0;
+        let reason = forged.check().unwrap_err();
+        assert!(reason.contains("outside its samples' interval"), "{reason}");
+
+        // a switch-on reading ahead of the engine's counts (its differences
+        // would overflow)
+        let mut forged = running();
+        forged.on.counts.collisions = u64::MAX;
+        let reason = forged.check().unwrap_err();
+        assert!(reason.contains("running sums at switch-on"), "{reason}");
+
+        let mut forged = running();
+        forged.last.energy_time = f64::NAN;
+        let reason = forged.check().unwrap_err();
+        assert!(reason.contains("running sums"), "{reason}");
+    }
 }

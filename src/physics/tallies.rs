@@ -19,6 +19,19 @@ pub struct EventCounts {
     pub reorders: u64,
 }
 
+impl EventCounts {
+    /// Whether every count of `self` is at most `later`'s: `self` can be
+    /// an earlier reading of the same engine.
+    pub fn at_most(&self, later: &EventCounts) -> bool {
+        self.collisions <= later.collisions
+            && self.cell_crossings <= later.cell_crossings
+            && self.kicks <= later.kicks
+            && self.stale <= later.stale
+            && self.tc_activations <= later.tc_activations
+            && self.reorders <= later.reorders
+    }
+}
+
 impl std::ops::Sub for EventCounts {
     type Output = EventCounts;
 
@@ -50,6 +63,26 @@ pub struct Tallies {
     pub energy_time: f64,
     /// Largest overlap at a collision, m.
     pub max_overlap: f64,
+}
+
+impl Tallies {
+    /// Whether `self` can be an earlier reading of the same engine as
+    /// `later`: no count larger, every sum finite, and the sums that only
+    /// grow (dissipation, virial, energy-time) no larger. (A kick can take
+    /// energy out, so the injected sum may fall.)
+    pub fn precedes(&self, later: &Tallies) -> bool {
+        let growing = [
+            (self.dissipated, later.dissipated),
+            (self.virial, later.virial),
+            (self.energy_time, later.energy_time),
+        ];
+        self.counts.at_most(&later.counts)
+            && self.injected.is_finite()
+            && later.injected.is_finite()
+            && growing
+                .iter()
+                .all(|&(a, b)| a.is_finite() && b.is_finite() && a <= b)
+    }
 }
 
 impl std::ops::Sub for Tallies {
