@@ -14,6 +14,43 @@ use super::fit::{StretchedExponential, Weighting, fit_stretched_exponential};
 /// over ±8 rms).
 pub const LAYOUT_BIN: f64 = 0.1;
 
+/// Half width of the layout, rms of `v_x`: bins cover ±8 rms.
+pub const LAYOUT_RANGE: f64 = 8.0;
+/// Bins of the layout ([`LAYOUT_BIN`] wide over ±[`LAYOUT_RANGE`]).
+pub const LAYOUT_BINS: usize = 160;
+
+/// Centres of the layout's bins, rms.
+pub fn layout_centers() -> Vec<f64> {
+    (0..LAYOUT_BINS)
+        .map(|k| -LAYOUT_RANGE + (k as f64 + 0.5) * LAYOUT_BIN)
+        .collect()
+}
+
+/// Adds a histogram of `v_x` (bins `width` wide from `lo`, m/s) to the
+/// layout's `counts`, in units of its rms `sd` (m/s): each bin's count is
+/// shared among the layout bins it overlaps, in proportion to the overlap.
+pub fn add_to_layout(counts: &mut [f64], lo: f64, width: f64, hist: &[u64], sd: f64) {
+    assert_eq!(
+        counts.len(),
+        LAYOUT_BINS,
+        "the layout has {LAYOUT_BINS} bins"
+    );
+    for (k, &c) in hist.iter().enumerate() {
+        if c == 0 {
+            continue;
+        }
+        let a = (lo + k as f64 * width) / sd;
+        let b = a + width / sd;
+        let first = (((a + LAYOUT_RANGE) / LAYOUT_BIN).floor().max(0.0)) as usize;
+        let last = ((((b + LAYOUT_RANGE) / LAYOUT_BIN).ceil()) as usize).min(LAYOUT_BINS);
+        for (j, slot) in counts.iter_mut().enumerate().take(last).skip(first) {
+            let lo = -LAYOUT_RANGE + j as f64 * LAYOUT_BIN;
+            let overlap = (b.min(lo + LAYOUT_BIN) - a.max(lo)).max(0.0);
+            *slot += c as f64 * overlap / (b - a);
+        }
+    }
+}
+
 /// A fit of α: weighting, range, bin width and least count.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Method {

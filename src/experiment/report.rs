@@ -6,6 +6,7 @@ use serde::Serialize;
 
 use super::dynamics::{Dynamics, EnergySums};
 use super::run::{Extension, RunState, TraceRow};
+use crate::analysis::alpha_method::{DECLARED, LAYOUT_BINS, add_to_layout, layout_centers};
 use crate::analysis::blocking::{BlockEstimate, block_average};
 use crate::analysis::histogram::{Histogram, MomentSummary, Moments};
 use crate::analysis::stationarity::{Stationarity, stationarity};
@@ -182,6 +183,46 @@ pub struct Report {
     pub momentum_relative: f64,
     /// Moments of `v_x` over the window, m/s.
     pub vx: Option<MomentSummary>,
+    /// The paper's `f(v_x) = f_0 exp(−B |v_x|^α)` fitted to the window's
+    /// distribution of `v_x` over its rms, by the declared method (the one
+    /// every α of this program is measured with); `None` without a window
+    /// or where the fit fails.
+    pub alpha: Option<AlphaSummary>,
+}
+
+/// The declared fit of the velocity distribution of one run.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct AlphaSummary {
+    /// Exponent α.
+    pub alpha: f64,
+    /// Scale `B` (v_x in rms units).
+    pub b: f64,
+    /// Prefactor `f_0` (v_x in rms units).
+    pub f0: f64,
+    /// Bins fitted.
+    pub bins: usize,
+    /// The method, in words.
+    pub method: String,
+}
+
+impl AlphaSummary {
+    /// The declared fit of the histogram `h` of `v_x` (m/s), whose
+    /// variance is `var` (m²/s²).
+    pub fn of(h: &Histogram, var: f64) -> Option<Self> {
+        if !(var.is_finite() && var > 0.0) || h.total() == 0 {
+            return None;
+        }
+        let mut counts = vec![0.0; LAYOUT_BINS];
+        add_to_layout(&mut counts, h.edges(0).0, h.width(), h.counts(), var.sqrt());
+        let fit = DECLARED.fit_layout(&layout_centers(), &counts)?;
+        Some(AlphaSummary {
+            alpha: fit.alpha,
+            b: fit.b,
+            f0: fit.f0,
+            bins: fit.bins,
+            method: DECLARED.label(),
+        })
+    }
 }
 
 /// A finished run: its report, trace, velocity histogram and final state.
@@ -413,6 +454,10 @@ impl RunState<Simulation> {
                 0.0
             },
             vx: moments.summary(),
+            alpha: histogram
+                .as_ref()
+                .zip(moments.summary())
+                .and_then(|(h, m)| AlphaSummary::of(h, m.variance)),
             params: params.clone(),
         };
         RunOutput {

@@ -9,12 +9,14 @@ use rand_pcg::Pcg64Mcg;
 
 use super::alpha_method::{DECLARED, Method};
 use super::ensemble::RunRecord;
+use crate::analysis::alpha_method::{LAYOUT_BINS, LAYOUT_RANGE, add_to_layout};
 use crate::analysis::fit::{StretchedExponential, Weighting, fit_stretched_exponential};
 
-/// Bins of the pooled, normalised distribution over ±[`RANGE`].
-pub const BINS: usize = 160;
+/// Bins of the pooled, normalised distribution over ±[`RANGE`]: the
+/// layout every α is fitted in.
+pub const BINS: usize = LAYOUT_BINS;
 /// Half-width of the pooled distribution, in units of the rms `v_x`.
-pub const RANGE: f64 = 8.0;
+pub const RANGE: f64 = LAYOUT_RANGE;
 /// Bins with fewer counts are left out of the fits.
 pub const MIN_COUNT: u64 = 10;
 /// Bootstrap resamples of the runs for the error of α.
@@ -99,29 +101,14 @@ impl Pooled {
 /// Pools the window histograms of `records`, each scaled by its own rms
 /// `v_x` (proportional re-binning of overlapping bins).
 pub fn pool(records: &[&RunRecord]) -> Pooled {
-    let width = 2.0 * RANGE / BINS as f64;
     let mut counts = vec![0.0; BINS];
     for r in records {
         let Some(var) = r.var_vx else { continue };
         if r.hist.is_empty() || var <= 0.0 {
             continue;
         }
-        let sd = var.sqrt();
         let w = (r.hist_hi - r.hist_lo) / r.hist.len() as f64;
-        for (k, &c) in r.hist.iter().enumerate() {
-            if c == 0 {
-                continue;
-            }
-            let a = (r.hist_lo + k as f64 * w) / sd;
-            let b = a + w / sd;
-            let first = (((a + RANGE) / width).floor().max(0.0)) as usize;
-            let last = ((((b + RANGE) / width).ceil()) as usize).min(BINS);
-            for (j, slot) in counts.iter_mut().enumerate().take(last).skip(first) {
-                let lo = -RANGE + j as f64 * width;
-                let overlap = (b.min(lo + width) - a.max(lo)).max(0.0);
-                *slot += c as f64 * overlap / (b - a);
-            }
-        }
+        add_to_layout(&mut counts, r.hist_lo, w, &r.hist, var.sqrt());
     }
     Pooled::from_counts(counts)
 }
