@@ -118,6 +118,15 @@ pub fn scene(state: &GasState, values: &[f64], mode: ColorMode, palette: &Palett
     )
 }
 
+/// The caption of a simulated gas of `params` at time `t`, s (the
+/// `snapshot` command's and the Python module's).
+pub fn caption(params: &crate::physics::Params, t: f64) -> String {
+    format!(
+        "N = {}, ν = {}, r = {}, δ = {}, H_dr = {} 1/s, t = {t} s",
+        params.n, params.nu, params.r, params.delta, params.h_dr
+    )
+}
+
 /// Height of the legend strip of a `size`-pixel snapshot.
 pub fn strip_height(size: u32) -> u32 {
     (size / 8).max(48)

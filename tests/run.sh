@@ -8,6 +8,9 @@
 #     the software adapter (Debian: libegl1 libegl-mesa0 libgl1-mesa-dri);
 #   - Xvfb: the window test runs the real app under a virtual X server
 #     (Debian: xvfb);
+#   - Python 3 with venv: the Python module (python/) is installed into
+#     target/python-venv with maturin, NumPy, pytest, gsd, freud and Pillow,
+#     and its tests and example run there;
 #   - Python 3 with ASE and Pillow: a trajectory test reads our extended
 #     XYZ, and the compare-view test our GIF recording, with readers we did
 #     not write. They go into the project-local target/python (pip install
@@ -34,6 +37,9 @@ command -v Xvfb >/dev/null || need+=(xvfb)
 command -v python3 >/dev/null || need+=(python3 python3-pip)
 if command -v python3 >/dev/null && ! python3 -m pip --version >/dev/null 2>&1; then
   need+=(python3-pip)
+fi
+if command -v python3 >/dev/null && ! python3 -c "import ensurepip, venv" 2>/dev/null; then
+  need+=(python3-venv)
 fi
 
 if [ ${#need[@]} -gt 0 ]; then
@@ -69,6 +75,28 @@ if ! python3 -c "import ase, PIL" 2>/dev/null; then
   python3 -c "import ase, PIL" || { say "ASE or Pillow installed into $python_dir but does not import"; exit 1; }
 fi
 
+# --- the Python module's environment, project-local ---------------------------
+# A virtual environment in target/python-venv with maturin (the module's
+# build backend), NumPy, pytest, gsd, freud and Pillow: the module's tests
+# read its files with readers we did not write. Never the system's Python.
+venv="$(cd "$target" && pwd)/python-venv"
+vpy="$venv/bin/python"
+if [ ! -x "$vpy" ]; then
+  say "making the virtual environment $venv"
+  if ! python3 -m venv "$venv"; then
+    say "python3 -m venv failed: install Python's venv module (Debian: apt-get install python3-venv)"
+    exit 1
+  fi
+fi
+if ! "$vpy" -c "import maturin, numpy, pytest, gsd.hoomd, freud, PIL" 2>/dev/null; then
+  say "installing maturin, numpy, pytest, gsd, freud-analysis and pillow into $venv"
+  if ! "$vpy" -m pip install -q --disable-pip-version-check maturin numpy pytest gsd freud-analysis pillow; then
+    say "pip could not install them (no network?)"
+    say "install them and run this again: $vpy -m pip install maturin numpy pytest gsd freud-analysis pillow"
+    exit 1
+  fi
+fi
+
 # --- the tests ---------------------------------------------------------------
 # The test command compares pictures, never rewrites them: UPDATE_SNAPSHOTS
 # from the environment would make egui_kittest write the golden pictures
@@ -85,5 +113,17 @@ cargo test --release --no-fail-fast "$@" || status=$?
 if [ $# -eq 0 ]; then
   say "the headless build's library tests (--no-default-features)"
   cargo test --release --no-default-features --lib || status=$?
+  # The Python module as a user installs it (pip install ./python: maturin
+  # builds it in this target folder, sharing every dependency), its tests,
+  # and the example docs/python.md walks through.
+  say "the Python module: pip install ./python, its tests, python/examples/fig3_alpha.py"
+  if PATH="$venv/bin:$PATH" "$vpy" -m pip install -q --disable-pip-version-check \
+       --no-build-isolation ./python; then
+    GRANULAR_GAS_BIN="$target/release/granular-gas" "$vpy" -m pytest -q python/tests || status=$?
+    "$vpy" python/examples/fig3_alpha.py || status=$?
+  else
+    say "pip install ./python failed"
+    status=1
+  fi
 fi
 exit $status

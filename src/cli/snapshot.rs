@@ -137,10 +137,7 @@ pub fn snapshot(a: &SnapshotArgs) -> Result<(), Failure> {
                 .validate()
                 .map_err(|e| Failure::Input(format!("invalid parameter: {e}")))?;
             let out = super::progress::run_with_progress(&params)?;
-            let caption = format!(
-                "N = {}, ν = {}, r = {}, δ = {}, H_dr = {} 1/s, t = {} s",
-                params.n, params.nu, params.r, params.delta, params.h_dr, params.t_end
-            );
+            let caption = picture::caption(&params, params.t_end);
             (out.final_state, caption)
         }
     };

@@ -6,6 +6,8 @@ pub mod calibration;
 pub mod checkpoint;
 pub mod dynamics;
 pub mod files;
+pub mod gsd;
+pub mod live_gas;
 pub mod report;
 pub mod run;
 pub mod runaway;

@@ -64,6 +64,18 @@ impl Simulation {
     /// [`Simulation::positions`] into `out` (cleared first), reusing its
     /// memory.
     pub fn positions_into(&self, out: &mut Vec<[f64; 2]>) {
+        out.clear();
+        out.resize(self.disks.len(), [0.0; 2]);
+        self.write_positions(out.as_flattened_mut());
+    }
+
+    /// [`Simulation::positions`] into `out`, `x0 y0 x1 y1 …` (2 N values:
+    /// a NumPy array's buffer, say).
+    ///
+    /// # Panics
+    /// If `out` does not hold 2 N values.
+    pub fn write_positions(&self, out: &mut [f64]) {
+        assert_eq!(out.len(), 2 * self.disks.len(), "2 N positions");
         let l = self.geometry.side;
         // A disk reaches the box's edge only at its crossing, so all but
         // round-off lies inside already (`rem_euclid`, a library call, is
@@ -75,15 +87,24 @@ impl Simulation {
                 x.rem_euclid(l)
             }
         };
-        out.clear();
-        out.extend(self.storage.iter().map(|&place| {
+        for (xy, &place) in out.chunks_exact_mut(2).zip(&self.storage) {
             let d = &self.disks[place as usize];
             let dt = self.time - d.t;
-            [
-                wrap(d.pos[0] + d.vel[0] * dt),
-                wrap(d.pos[1] + d.vel[1] * dt),
-            ]
-        }));
+            xy[0] = wrap(d.pos[0] + d.vel[0] * dt);
+            xy[1] = wrap(d.pos[1] + d.vel[1] * dt);
+        }
+    }
+
+    /// [`Simulation::velocities`] into `out`, `vx0 vy0 vx1 vy1 …` (2 N
+    /// values).
+    ///
+    /// # Panics
+    /// If `out` does not hold 2 N values.
+    pub fn write_velocities(&self, out: &mut [f64]) {
+        assert_eq!(out.len(), 2 * self.disks.len(), "2 N velocities");
+        for (v, &place) in out.chunks_exact_mut(2).zip(&self.storage) {
+            v.copy_from_slice(&self.disks[place as usize].vel);
+        }
     }
 
     /// Velocities, m/s, by identity.
