@@ -397,3 +397,65 @@ fn the_runaway_times_and_factors_are_those_of_the_records() {
     // Eq. 3 with the closure: H_dr = 0.3 G_r A at δ = 3/2 cools, no time
     assert!(col(&rows[0], "eq3_runaway_time_s").is_nan());
 }
+
+/// A record of point `p` whose window gave `T_eq / T_mf = ratio`, judged
+/// steady or not (then capped).
+fn with_ratio(p: &Point, replica: usize, ratio: f64, steady: bool) -> RunRecord {
+    let t_mf = 0.0367;
+    RunRecord {
+        key: p.key(),
+        replica,
+        t_eq: Some(ratio * t_mf),
+        t_mf: Some(t_mf),
+        stationary: Some(steady),
+        capped: !steady,
+        t_end_s: Some(if steady { 20.0 } else { 200.0 }),
+        transient_s: Some(1.0),
+        tau_int_s: Some(0.1),
+        ..synthetic(1.0, 1.0, 10, replica as u64, 4.0)
+    }
+}
+
+#[test]
+fn fig2_tabulates_the_mean_ratio_of_steady_points_and_no_value_for_the_others() {
+    let figure = granular_gas::figures::find("fig2").unwrap();
+    let points = figure.points(Budget::uniform(8));
+    // every run steady: ratios 1.015 ... 1.085 (mean 1.05, standard deviation
+    // 0.02449, standard error 0.008660); 3 of 8 capped: no value
+    let ratios: Vec<f64> = (0..8).map(|k| 1.015 + 0.01 * k as f64).collect();
+    let steady: Vec<RunRecord> = ratios
+        .iter()
+        .enumerate()
+        .map(|(k, &x)| with_ratio(&points[0], k, x, true))
+        .collect();
+    let mixed: Vec<RunRecord> = (0..8)
+        .map(|k| with_ratio(&points[1], k, 1.2, k >= 3))
+        .collect();
+    let runs = vec![
+        (&points[0], steady.iter().collect()),
+        (&points[1], mixed.iter().collect()),
+    ];
+    let reduced = figure.reduce(&runs).unwrap();
+    let mut lines = reduced.csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    let col = |row: &Vec<&str>, name: &str| -> String {
+        row[header.iter().position(|h| *h == name).unwrap()].to_string()
+    };
+    let mean: f64 = col(&rows[0], "t_ratio").parse().unwrap();
+    let err: f64 = col(&rows[0], "t_ratio_err").parse().unwrap();
+    assert!((mean - 1.05).abs() < 1e-12, "{mean}");
+    assert!(
+        (err - 0.02449489742783178 / 8f64.sqrt()).abs() < 1e-12,
+        "{err}"
+    );
+    assert_eq!(col(&rows[0], "stationary_runs"), "8");
+    assert_eq!(
+        col(&rows[1], "t_ratio"),
+        "",
+        "a point with capped runs has no value"
+    );
+    assert_eq!(col(&rows[1], "stationary_runs"), "5");
+    assert_eq!(col(&rows[1], "capped_runs"), "3");
+    assert_eq!(col(&rows[1], "t_end_max_s"), "200");
+}

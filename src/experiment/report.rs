@@ -468,3 +468,36 @@ impl RunState<Simulation> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rand_distr::{Distribution, Normal};
+
+    #[test]
+    fn the_declared_fit_of_a_gaussian_is_alpha_2_with_its_exact_f0_and_b() {
+        // v_x Gaussian with standard deviation 0.3 m/s, 4·10⁶ samples in a
+        // run's histogram layout (±8 of that, 400 bins): in rms units
+        // f(u) = exp(-u²/2) / sqrt(2π), so α = 2, B = 1/2, f0 = 0.39894.
+        let sd = 0.3;
+        let normal = Normal::new(0.0, sd).unwrap();
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(2);
+        let mut h = Histogram::new(-8.0 * sd, 8.0 * sd, 400);
+        let mut m = Moments::default();
+        for _ in 0..4_000_000 {
+            let v = normal.sample(&mut rng);
+            h.add(v);
+            m.add(v);
+        }
+        let fit = AlphaSummary::of(&h, m.summary().unwrap().variance).unwrap();
+        assert!((fit.alpha - 2.0).abs() < 0.02, "{fit:?}");
+        assert!((fit.b - 0.5).abs() < 0.01, "{fit:?}");
+        let f0 = 1.0 / (2.0 * std::f64::consts::PI).sqrt();
+        assert!((fit.f0 / f0 - 1.0).abs() < 0.01, "{fit:?}");
+        assert!(fit.method.starts_with("count-weighted"));
+        // no samples, or no spread: no fit
+        assert!(AlphaSummary::of(&Histogram::new(-1.0, 1.0, 10), 1.0).is_none());
+        assert!(AlphaSummary::of(&h, 0.0).is_none());
+    }
+}
