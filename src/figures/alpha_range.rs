@@ -9,10 +9,11 @@ use std::fmt::Write as _;
 use serde_json::json;
 
 use super::distribution::{RANGE, alpha_by, paper_style, pool};
-use super::ensemble::RunRecord;
+use super::ensemble::{RunRecord, Steadiness};
 use super::plan::{Budget, Point};
-use super::plot::{COLORS, Chart, Marker, Panel, Series, finite};
+use super::plot::{COLORS, Chart, Fill, Marker, Panel, Series, finite};
 use super::{Figure, Reduced, alpha_r02, fig3};
+use crate::analysis::fit::at_search_bound;
 
 /// The largest `|v_x|/rms` fitted.
 pub const V_MAX: [f64; 11] = [3.0, 3.5, 4.0, 4.5, 5.0, 5.5, 6.0, 6.5, 7.0, 7.5, 8.0];
@@ -55,13 +56,24 @@ impl Figure for AlphaRange {
 
     fn reduce(&self, runs: &[(&Point, Vec<&RunRecord>)]) -> Result<Reduced, String> {
         let mut csv = String::from(
-            "label,n,r,delta,runs,v_max,alpha,alpha_err,alpha_weighted,alpha_weighted_err,paper_alpha,paper_alpha_err\n",
+            "label,n,r,delta,runs,stationary_runs,capped_runs,v_max,alpha,alpha_err,alpha_weighted,alpha_weighted_err,paper_alpha,paper_alpha_err\n",
         );
         let mut panels_series = [Vec::new(), Vec::new()];
         let mut points_json = Vec::new();
         for (k, (p, records)) in runs.iter().enumerate() {
             let Some(paper) = quoted(p) else { continue };
             let prm = &p.params;
+            // a value only where every run passed its stationarity test;
+            // a fit at the search's bound found no α and is no value either
+            let st = Steadiness::of(records);
+            let steady = st.all_steady();
+            let value = |a: (f64, f64)| {
+                if steady && !at_search_bound(a.0) {
+                    (a.0.to_string(), a.1.to_string())
+                } else {
+                    (String::new(), String::new())
+                }
+            };
             let (mut u, mut eu, mut w, mut ew) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
             let by_index = |idx: &[usize]| {
                 let chosen: Vec<&RunRecord> = idx.iter().map(|&j| records[j]).collect();
@@ -71,29 +83,39 @@ impl Figure for AlphaRange {
                 let Some(fit) = alpha_by(records.len(), by_index, v_max, 3000 + k as u64) else {
                     continue;
                 };
+                let ((ua, ue), (wa, we)) = (value(fit.unweighted), value(fit.weighted));
                 let _ = writeln!(
                     csv,
-                    "\"{}\",{},{},{},{},{v_max},{},{},{},{},{},{}",
+                    "\"{}\",{},{},{},{},{},{},{v_max},{ua},{ue},{wa},{we},{},{}",
                     p.label,
                     prm.n,
                     prm.r,
                     prm.delta,
                     records.len(),
-                    fit.unweighted.0,
-                    fit.unweighted.1,
-                    fit.weighted.0,
-                    fit.weighted.1,
+                    st.stationary_runs,
+                    st.capped_runs,
                     paper.0,
                     paper.1
                 );
+                let shown = |a: (f64, f64)| {
+                    (steady && !at_search_bound(a.0)).then(|| paper_style(a.0, a.1))
+                };
                 points_json.push(json!({"label": p.label, "v_max": v_max,
-                    "alpha_unweighted": paper_style(fit.unweighted.0, fit.unweighted.1),
-                    "alpha_count_weighted": paper_style(fit.weighted.0, fit.weighted.1),
+                    "steadiness": st,
+                    "alpha_unweighted": shown(fit.unweighted),
+                    "alpha_count_weighted": shown(fit.weighted),
                     "paper": paper_style(paper.0, paper.1)}));
-                u.push((v_max, fit.unweighted.0));
-                eu.push(finite(fit.unweighted.1));
-                w.push((v_max, fit.weighted.0));
-                ew.push(finite(fit.weighted.1));
+                if !steady {
+                    continue;
+                }
+                if !at_search_bound(fit.unweighted.0) {
+                    u.push((v_max, fit.unweighted.0));
+                    eu.push(finite(fit.unweighted.1));
+                }
+                if !at_search_bound(fit.weighted.0) {
+                    w.push((v_max, fit.weighted.0));
+                    ew.push(finite(fit.weighted.1));
+                }
             }
             let panel = usize::from(prm.r == 0.2);
             let j = panels_series[panel].len() / 3;
@@ -104,6 +126,28 @@ impl Figure for AlphaRange {
             } else {
                 format!("N = {}, r = {}", prm.n, prm.r)
             };
+            if !steady {
+                // said in the legend, not drawn
+                s.push(
+                    Series::data(
+                        format!(
+                            "{name}: not steady ({} of {} runs), not drawn",
+                            st.stationary_runs, st.runs
+                        ),
+                        Vec::new(),
+                        Vec::new(),
+                        c,
+                    )
+                    .filled(Fill::Open),
+                );
+                s.push(Series::dashed("", Vec::new(), cw));
+                s.push(Series::dashed(
+                    "",
+                    vec![(V_MAX[0], paper.0), (RANGE, paper.0)],
+                    c,
+                ));
+                continue;
+            }
             // The paper's value is the dashed line in the unweighted
             // colour, one legend entry per panel for all (the legends fit
             // the gaps).
