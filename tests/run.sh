@@ -9,7 +9,8 @@
 #   - Xvfb: the window test runs the real app under a virtual X server
 #     (Debian: xvfb);
 #   - Python 3 with venv: the Python module (python/) is installed into
-#     target/python-venv with maturin, NumPy, pytest, gsd, freud and Pillow,
+#     target/python-venv with maturin, NumPy, pytest, gsd, freud, Pillow and
+#     OVITO (its GSD reader),
 #     and its tests and example run there;
 #   - Python 3 with ASE and Pillow: a trajectory test reads our extended
 #     XYZ, and the compare-view test our GIF recording, with readers we did
@@ -77,8 +78,9 @@ fi
 
 # --- the Python module's environment, project-local ---------------------------
 # A virtual environment in target/python-venv with maturin (the module's
-# build backend), NumPy, pytest, gsd, freud and Pillow: the module's tests
-# read its files with readers we did not write. Never the system's Python.
+# build backend), NumPy, pytest, gsd, freud, Pillow and OVITO: the module's
+# tests read its files with readers we did not write. Never the system's
+# Python.
 venv="$(cd "$target" && pwd)/python-venv"
 vpy="$venv/bin/python"
 if [ ! -x "$vpy" ]; then
@@ -88,11 +90,12 @@ if [ ! -x "$vpy" ]; then
     exit 1
   fi
 fi
-if ! "$vpy" -c "import maturin, numpy, pytest, gsd.hoomd, freud, PIL" 2>/dev/null; then
-  say "installing maturin, numpy, pytest, gsd, freud-analysis and pillow into $venv"
-  if ! "$vpy" -m pip install -q --disable-pip-version-check maturin numpy pytest gsd freud-analysis pillow; then
+if ! "$vpy" -c "import maturin, numpy, pytest, gsd.hoomd, freud, PIL, ovito" 2>/dev/null; then
+  say "installing maturin, numpy, pytest, gsd, freud-analysis, pillow and ovito into $venv"
+  if ! "$vpy" -m pip install -q --disable-pip-version-check maturin numpy pytest gsd \
+       freud-analysis pillow ovito; then
     say "pip could not install them (no network?)"
-    say "install them and run this again: $vpy -m pip install maturin numpy pytest gsd freud-analysis pillow"
+    say "install them and run this again: $vpy -m pip install maturin numpy pytest gsd freud-analysis pillow ovito"
     exit 1
   fi
 fi

@@ -101,3 +101,25 @@ def test_a_gsd_trajectory_reads_back_with_the_gsd_package(tmp_path):
     with pytest.raises(ValueError, match="every"):
         sim.write_gsd(tmp_path / "u.gsd", every=0.0, t_end=sim.time + 1)
     assert not (tmp_path / "u.gsd").exists()
+
+
+def test_a_gsd_trajectory_reads_in_ovito(tmp_path):
+    # OVITO's own GSD reader: frames, a 2D cell of side L, positions in its
+    # (centred) cell, radii, velocities.
+    from ovito.io import import_file
+
+    sim = gg.Simulation(preset="fig3", seed=3, n=300)
+    sim.advance(0.5)
+    path = tmp_path / "t.gsd"
+    sim.write_gsd(path, every=0.1, t_end=sim.time + 0.3)
+    pipeline = import_file(str(path))
+    assert pipeline.source.num_frames == 4
+    data = pipeline.compute(3)
+    L = sim.box["Lx"]
+    assert data.particles.count == 300 and data.cell.is2D
+    assert np.allclose(np.diag(np.asarray(data.cell)[:2, :2]), [L, L], rtol=1e-6)
+    pos = np.asarray(data.particles.positions)
+    assert np.allclose(pos[:, :2], sim.positions - L / 2, atol=1e-6 * L)
+    assert np.allclose(np.asarray(data.particles["Radius"]), sim.diameter / 2, rtol=1e-6)
+    assert np.allclose(np.asarray(data.particles.velocities)[:, :2], sim.velocities, rtol=1e-5,
+                       atol=1e-7)
