@@ -71,6 +71,7 @@ case_ "run of infinite time" -- run --t-end inf
 case_ "samples too many to hold" -- run --n 100 --t-end 1 --sample 1e-12
 case_ "negative TC duration" -- run --t-c -1
 case_ "zero speed floor" -- run --v-floor 0
+case_ "figures of more runs than a plan can hold" -- figures --runs 1000000000 --out figs
 case_ "picture of 0 pixels" -- snapshot --preset fig3 --size 0 --out out.png
 case_ "picture too large" -- snapshot --preset fig3 --size 100000 --out out.png
 case_ "output into a missing folder" -- run --t-end 0.1 --dump nowhere/out.csv

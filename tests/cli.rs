@@ -363,3 +363,21 @@ fn a_run_with_a_cap_reports_how_it_extended_itself() {
         }
     }
 }
+
+#[test]
+fn figures_refuses_more_runs_than_its_plan_can_hold_before_making_anything() {
+    // 10⁹ runs per point once aborted on an allocation of the plan
+    let dir = scratch("figures-runs");
+    let out = dir.join("figs");
+    for k in ["0", "1000000000"] {
+        let o = granular_gas(&["figures", "--runs", k, "--out", out.to_str().unwrap()]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "--runs {k}: {err}");
+        assert!(
+            err.contains(&format!("(--runs) = {k}")) && err.contains("[1, 10000]"),
+            "{err}"
+        );
+        assert!(!out.exists(), "--runs {k} made {}", out.display());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -24,7 +24,8 @@ pub struct FiguresArgs {
     only: Option<String>,
     /// Runs per point (default: 8 at N = 1089 and 2 at N = 11025, each steady-state run extending
     /// itself up to 10 and 3 times its planned length; with K, K everywhere, each up to 10 times and
-    /// the condensing δ = 1 runs at N = 11025 to 500 s: --runs 8 takes hours on 2 cores)
+    /// the condensing δ = 1 runs at N = 11025 to 500 s: --runs 8 takes hours on 2 cores);
+    /// at most 10000
     #[arg(long, value_name = "K", conflicts_with = "full")]
     runs: Option<usize>,
     /// The paper's statistics: 1000 runs per point at N = 1089, 200 at N = 11025
@@ -100,14 +101,21 @@ impl From<EnsembleError> for Failure {
     }
 }
 
+/// Most runs per point `--runs` takes: 10 times the paper's statistics
+/// (`--full`: 1000 at N = 1089), about 10⁶ runs and their files for the
+/// whole set.
+pub const MAX_RUNS_PER_POINT: usize = 10_000;
+
 pub fn figures(a: &FiguresArgs) -> Result<(), Failure> {
     let budget = match (a.full, a.runs) {
         _ if a.smoke => Budget::SMOKE,
         (true, _) => Budget::FULL,
-        (false, Some(0)) => {
-            return Err(Failure::Input(
-                "--runs 0: each point needs at least one run".into(),
-            ));
+        (false, Some(k)) if !(1..=MAX_RUNS_PER_POINT).contains(&k) => {
+            return Err(Failure::Input(format!(
+                "runs per point (--runs) = {k} is outside the allowed range [1, {MAX_RUNS_PER_POINT}] \
+                 (each point needs a run; each run is a file in DIR/runs, and the plan of all of \
+                 them is held in memory)"
+            )));
         }
         (false, Some(k)) => Budget::uniform(k),
         (false, None) => Budget::DEFAULT,
