@@ -459,3 +459,54 @@ fn fig2_tabulates_the_mean_ratio_of_steady_points_and_no_value_for_the_others() 
     assert_eq!(col(&rows[1], "capped_runs"), "3");
     assert_eq!(col(&rows[1], "t_end_max_s"), "200");
 }
+
+#[test]
+fn fig3_gives_alpha_where_every_run_is_steady_and_keeps_the_others_apart() {
+    let figure = granular_gas::figures::find("fig3").unwrap();
+    let points = figure.points(Budget::uniform(6));
+    // a point of steady runs drawn from α = 1.3, and one with a capped run
+    let steady: Vec<RunRecord> = (0..6)
+        .map(|k| RunRecord {
+            key: points[0].key(),
+            stationary: Some(true),
+            ..synthetic(1.3, 2.0, 40_000, 200 + k, 12.0)
+        })
+        .collect();
+    let mixed: Vec<RunRecord> = (0..6)
+        .map(|k| RunRecord {
+            key: points[1].key(),
+            stationary: Some(k != 0),
+            capped: k == 0,
+            ..synthetic(1.3, 2.0, 40_000, 300 + k, 12.0)
+        })
+        .collect();
+    let runs = vec![
+        (&points[0], steady.iter().collect()),
+        (&points[1], mixed.iter().collect()),
+    ];
+    let reduced = figure.reduce(&runs).unwrap();
+    let mut lines = reduced.csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    // the label is quoted and holds a comma: split after it
+    let rows: Vec<Vec<&str>> = lines
+        .map(|l| {
+            let rest = l.rsplit_once('"').unwrap().1.trim_start_matches(',');
+            std::iter::once("label").chain(rest.split(',')).collect()
+        })
+        .collect();
+    let col = |row: &Vec<&str>, name: &str| -> String {
+        row[header.iter().position(|h| *h == name).unwrap()].to_string()
+    };
+    let a: f64 = col(&rows[0], "alpha").parse().unwrap();
+    let e: f64 = col(&rows[0], "alpha_err").parse().unwrap();
+    assert!((a - 1.3).abs() < 3.0 * e + 0.01, "α {a} ± {e}");
+    assert_eq!(col(&rows[0], "alpha_not_steady"), "");
+    assert_eq!(
+        col(&rows[1], "alpha"),
+        "",
+        "a point with a capped run has no value"
+    );
+    assert_eq!(col(&rows[1], "stationary_runs"), "5");
+    let unsteady: f64 = col(&rows[1], "alpha_not_steady").parse().unwrap();
+    assert!((unsteady - 1.3).abs() < 0.1, "{unsteady}");
+}

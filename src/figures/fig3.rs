@@ -99,7 +99,7 @@ pub(super) fn alpha_curves(
     x: impl Fn(&Params) -> f64,
 ) -> (String, serde_json::Value, Vec<Series>) {
     let mut csv = String::from(
-        "label,n,r,delta,runs,stationary_runs,alpha,alpha_err,f0,b,f0_b_unit_free,f0_b_unit_free_err,kurtosis,bins_fitted,t_end_s,transient_s\n",
+        "label,n,r,delta,runs,stationary_runs,alpha,alpha_err,alpha_not_steady,f0,b,f0_b_unit_free,f0_b_unit_free_err,kurtosis,bins_fitted,t_end_s,transient_s\n",
     );
     let mut pts_json = Vec::new();
     let mut by_n = Curves::new();
@@ -110,18 +110,24 @@ pub(super) fn alpha_curves(
         };
         let prm = &p.params;
         let st = Steadiness::of(records);
+        // α is a value only where every run passed its stationarity test;
+        // else its fit stands in a column of its own (drawn graded, with no
+        // error bar)
+        let (value, err, unsteady) = if st.all_steady() {
+            (a.alpha.0.to_string(), a.alpha.1.to_string(), String::new())
+        } else {
+            (String::new(), String::new(), a.alpha.0.to_string())
+        };
         // The label holds commas ("N=1089,r=0.9"): quoted.
         let _ = writeln!(
             csv,
-            "\"{}\",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "\"{}\",{},{},{},{},{},{value},{err},{unsteady},{},{},{},{},{},{},{},{}",
             p.label,
             prm.n,
             prm.r,
             prm.delta,
             records.len(),
             st.stationary_runs,
-            a.alpha.0,
-            a.alpha.1,
             a.fit.f0,
             a.fit.b,
             a.unit_free.0,
@@ -133,7 +139,8 @@ pub(super) fn alpha_curves(
         );
         pts_json.push(json!({
             "label": p.label, "n": prm.n, "r": prm.r, "delta": prm.delta, "runs": records.len(),
-            "alpha": paper_style(a.alpha.0, a.alpha.1),
+            "alpha": st.all_steady().then(|| paper_style(a.alpha.0, a.alpha.1)),
+            "alpha_not_steady": (!st.all_steady()).then_some(a.alpha.0),
             "f0_b_unit_free": paper_style(a.unit_free.0, a.unit_free.1),
             "fit": a.fit, "kurtosis": a.kurtosis, "steadiness": st,
             "prediction_large_velocity": (3.0 - 2.0 * prm.delta) / 2.0,
