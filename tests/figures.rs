@@ -63,6 +63,48 @@ fn synthetic(alpha_true: f64, b: f64, samples: usize, seed: u64, lim: f64) -> Ru
     }
 }
 
+/// A figure's CSV as rows of named cells (a quoted field may hold commas).
+struct Table {
+    header: Vec<String>,
+    rows: Vec<Vec<String>>,
+}
+
+impl Table {
+    fn parse(csv: &str) -> Table {
+        let fields = |line: &str| {
+            let (mut out, mut cell, mut quoted) = (Vec::new(), String::new(), false);
+            for c in line.chars() {
+                match c {
+                    '"' => quoted = !quoted,
+                    ',' if !quoted => out.push(std::mem::take(&mut cell)),
+                    c => cell.push(c),
+                }
+            }
+            out.push(cell);
+            out
+        };
+        let mut lines = csv.lines();
+        let header = fields(lines.next().expect("a header"));
+        Table {
+            header,
+            rows: lines.map(fields).collect(),
+        }
+    }
+
+    /// Cell `name` of row `k`, as written.
+    fn cell(&self, k: usize, name: &str) -> &str {
+        let j = self.header.iter().position(|h| h == name);
+        &self.rows[k][j.unwrap_or_else(|| panic!("no column {name}: {:?}", self.header))]
+    }
+
+    /// Cell `name` of row `k` as a number.
+    fn number(&self, k: usize, name: &str) -> f64 {
+        let v = self.cell(k, name);
+        v.parse()
+            .unwrap_or_else(|_| panic!("{name} = {v:?} is no number"))
+    }
+}
+
 #[test]
 fn the_fit_recovers_a_known_stretched_exponential_within_its_error_bars() {
     for (alpha_true, b) in [(1.0, 3.0), (1.5, 2.0), (2.0, 0.5)] {
@@ -252,32 +294,31 @@ fn the_cluster_lifetime_is_the_decay_time_of_the_label_correlation() {
         (&points[1], frozen.iter().collect()),
     ];
     let reduced = figure.reduce(&runs).unwrap();
-    let mut lines = reduced.csv.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let t = Table::parse(&reduced.csv);
     for column in ["delta", "r", "n", "lifetime_s", "lifetime_err_s"] {
-        assert!(header.contains(&column), "{column} missing: {header:?}");
+        assert!(
+            t.header.iter().any(|h| h == column),
+            "{column} missing: {:?}",
+            t.header
+        );
     }
-    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
-    let col = |row: &Vec<&str>, name: &str| -> String {
-        row[header.iter().position(|h| *h == name).unwrap()].to_string()
-    };
     // the mean of exp(-t/τ_k) crosses 1/e near the mean τ; linear
     // interpolation over 0.01 s steps is good to 0.002 s
-    let life: f64 = col(&rows[0], "lifetime_s").parse().unwrap();
+    let life = t.number(0, "lifetime_s");
     assert!((life - 0.30).abs() < 0.003, "{life}");
-    let err: f64 = col(&rows[0], "lifetime_err_s").parse().unwrap();
+    let err = t.number(0, "lifetime_err_s");
     let expected_err = 0.02 / 3f64.sqrt();
     assert!(
         (err - expected_err).abs() < 0.002,
         "{err} against {expected_err}"
     );
-    assert_eq!(col(&rows[0], "lifetime_bound"), "");
+    assert_eq!(t.cell(0, "lifetime_bound"), "");
     // in collisions per disk at 100 collisions per disk per second
-    let coll: f64 = col(&rows[0], "lifetime_collisions").parse().unwrap();
+    let coll = t.number(0, "lifetime_collisions");
     assert!((coll - 100.0 * life).abs() < 1e-9);
     // a label that never decays gives the longest lag as a lower bound
-    assert_eq!(col(&rows[1], "lifetime_bound"), "longer");
-    let bound: f64 = col(&rows[1], "lifetime_s").parse().unwrap();
+    assert_eq!(t.cell(1, "lifetime_bound"), "longer");
+    let bound = t.number(1, "lifetime_s");
     assert!((bound - (timeline::LAGS - 1) as f64 * 0.01).abs() < 1e-9);
 }
 
@@ -378,24 +419,18 @@ fn the_runaway_times_and_factors_are_those_of_the_records() {
         (&points[1], some.iter().collect()),
     ];
     let reduced = figure.reduce(&runs).unwrap();
-    let mut lines = reduced.csv.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
-    let col = |row: &Vec<&str>, name: &str| -> f64 {
-        row[header.iter().position(|h| *h == name).unwrap()]
-            .parse()
-            .unwrap()
-    };
-    assert_eq!(col(&rows[0], "ran_away"), 3.0);
-    assert!((col(&rows[0], "runaway_time_mean_s") - 0.3).abs() < 1e-12);
+    let t = Table::parse(&reduced.csv);
+    let col = |k: usize, name: &str| t.number(k, name);
+    assert_eq!(col(0, "ran_away"), 3.0);
+    assert!((col(0, "runaway_time_mean_s") - 0.3).abs() < 1e-12);
     // the standard error of 0.2, 0.3, 0.4: 0.1 / √3
-    assert!((col(&rows[0], "runaway_time_err_s") - 0.1 / 3f64.sqrt()).abs() < 1e-12);
-    assert!((col(&rows[0], "heating_factor_late") - 2.0).abs() < 1e-12);
-    assert_eq!(col(&rows[1], "ran_away"), 2.0);
-    assert!(col(&rows[1], "runaway_time_mean_s").is_nan());
-    assert!((col(&rows[1], "heating_factor_late") - 1.5).abs() < 1e-12);
+    assert!((col(0, "runaway_time_err_s") - 0.1 / 3f64.sqrt()).abs() < 1e-12);
+    assert!((col(0, "heating_factor_late") - 2.0).abs() < 1e-12);
+    assert_eq!(col(1, "ran_away"), 2.0);
+    assert!(col(1, "runaway_time_mean_s").is_nan());
+    assert!((col(1, "heating_factor_late") - 1.5).abs() < 1e-12);
     // Eq. 3 with the closure: H_dr = 0.3 G_r A at δ = 3/2 cools, no time
-    assert!(col(&rows[0], "eq3_runaway_time_s").is_nan());
+    assert!(col(0, "eq3_runaway_time_s").is_nan());
 }
 
 /// A record of point `p` whose window gave `T_eq / T_mf = ratio`, judged
@@ -436,28 +471,23 @@ fn fig2_tabulates_the_mean_ratio_of_steady_points_and_no_value_for_the_others() 
         (&points[1], mixed.iter().collect()),
     ];
     let reduced = figure.reduce(&runs).unwrap();
-    let mut lines = reduced.csv.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
-    let col = |row: &Vec<&str>, name: &str| -> String {
-        row[header.iter().position(|h| *h == name).unwrap()].to_string()
-    };
-    let mean: f64 = col(&rows[0], "t_ratio").parse().unwrap();
-    let err: f64 = col(&rows[0], "t_ratio_err").parse().unwrap();
+    let t = Table::parse(&reduced.csv);
+    let mean = t.number(0, "t_ratio");
+    let err = t.number(0, "t_ratio_err");
     assert!((mean - 1.05).abs() < 1e-12, "{mean}");
     assert!(
         (err - 0.02449489742783178 / 8f64.sqrt()).abs() < 1e-12,
         "{err}"
     );
-    assert_eq!(col(&rows[0], "stationary_runs"), "8");
+    assert_eq!(t.cell(0, "stationary_runs"), "8");
     assert_eq!(
-        col(&rows[1], "t_ratio"),
+        t.cell(1, "t_ratio"),
         "",
         "a point with capped runs has no value"
     );
-    assert_eq!(col(&rows[1], "stationary_runs"), "5");
-    assert_eq!(col(&rows[1], "capped_runs"), "3");
-    assert_eq!(col(&rows[1], "t_end_max_s"), "200");
+    assert_eq!(t.cell(1, "stationary_runs"), "5");
+    assert_eq!(t.cell(1, "capped_runs"), "3");
+    assert_eq!(t.cell(1, "t_end_max_s"), "200");
 }
 
 #[test]
@@ -485,28 +515,17 @@ fn fig3_gives_alpha_where_every_run_is_steady_and_keeps_the_others_apart() {
         (&points[1], mixed.iter().collect()),
     ];
     let reduced = figure.reduce(&runs).unwrap();
-    let mut lines = reduced.csv.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    // the label is quoted and holds a comma: split after it
-    let rows: Vec<Vec<&str>> = lines
-        .map(|l| {
-            let rest = l.rsplit_once('"').unwrap().1.trim_start_matches(',');
-            std::iter::once("label").chain(rest.split(',')).collect()
-        })
-        .collect();
-    let col = |row: &Vec<&str>, name: &str| -> String {
-        row[header.iter().position(|h| *h == name).unwrap()].to_string()
-    };
-    let a: f64 = col(&rows[0], "alpha").parse().unwrap();
-    let e: f64 = col(&rows[0], "alpha_err").parse().unwrap();
+    let t = Table::parse(&reduced.csv);
+    let a = t.number(0, "alpha");
+    let e = t.number(0, "alpha_err");
     assert!((a - 1.3).abs() < 3.0 * e + 0.01, "α {a} ± {e}");
-    assert_eq!(col(&rows[0], "alpha_not_steady"), "");
+    assert_eq!(t.cell(0, "alpha_not_steady"), "");
     assert_eq!(
-        col(&rows[1], "alpha"),
+        t.cell(1, "alpha"),
         "",
         "a point with a capped run has no value"
     );
-    assert_eq!(col(&rows[1], "stationary_runs"), "5");
-    let unsteady: f64 = col(&rows[1], "alpha_not_steady").parse().unwrap();
+    assert_eq!(t.cell(1, "stationary_runs"), "5");
+    let unsteady = t.number(1, "alpha_not_steady");
     assert!((unsteady - 1.3).abs() < 0.1, "{unsteady}");
 }
