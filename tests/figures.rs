@@ -529,3 +529,49 @@ fn fig3_gives_alpha_where_every_run_is_steady_and_keeps_the_others_apart() {
     let unsteady = t.number(1, "alpha_not_steady");
     assert!((unsteady - 1.3).abs() < 0.1, "{unsteady}");
 }
+
+#[test]
+fn nu_scaling_fits_the_exponent_of_records_that_follow_a_power_law() {
+    // T_eq = C [ν g(ν)]^x exactly, with Henderson's g written out here and
+    // x = -0.7 at δ = 0, -1.9 at δ = 1, runs scattered ±1% around it:
+    // the weighted fit of ln T_eq against ln[ν g(ν)] returns x.
+    let figure = granular_gas::figures::find("nu-scaling").unwrap();
+    let points = figure.points(Budget::uniform(4));
+    let henderson = |nu: f64| (1.0 - 7.0 * nu / 16.0) / (1.0 - nu).powi(2);
+    let want = |delta: f64| if delta == 0.0 { -0.7 } else { -1.9 };
+    let records: Vec<Vec<RunRecord>> = points
+        .iter()
+        .map(|p| {
+            let (nu, delta) = (p.params.nu, p.params.delta);
+            let t = 0.01 * (nu * henderson(nu)).powf(want(delta));
+            [0.99, 1.0, 1.01, 1.0]
+                .iter()
+                .enumerate()
+                .map(|(k, f)| RunRecord {
+                    key: p.key(),
+                    t_eq: Some(t * f),
+                    t_eq_err: Some(0.005 * t),
+                    t_mf: Some(t),
+                    stationary: Some(true),
+                    ..synthetic(1.0, 1.0, 10, k as u64, 4.0)
+                })
+                .collect()
+        })
+        .collect();
+    let runs: Vec<_> = points
+        .iter()
+        .zip(&records)
+        .map(|(p, r)| (p, r.iter().collect()))
+        .collect();
+    let reduced = figure.reduce(&runs).unwrap();
+    let exponents = reduced.json["exponents"].as_array().unwrap();
+    assert_eq!(exponents.len(), 2);
+    for e in exponents {
+        let delta = e["delta"].as_f64().unwrap();
+        let x = e["exponent"].as_f64().unwrap();
+        assert!((x - want(delta)).abs() < 1e-9, "δ = {delta}: {x}");
+        // Eq. (4)'s exponent -2/(3 - 2δ) beside it
+        let mf = e["mean_field"].as_f64().unwrap();
+        assert!((mf + 2.0 / (3.0 - 2.0 * delta)).abs() < 1e-12);
+    }
+}
