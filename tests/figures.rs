@@ -11,6 +11,7 @@ use granular_gas::experiment::timeline::{self, TimelineRecord};
 use granular_gas::figures::distribution::alpha;
 use granular_gas::figures::ensemble::RunRecord;
 use granular_gas::figures::plan::{Budget, Point};
+use granular_gas::figures::{Figure, Reduced};
 use libm::tgamma as gamma;
 use rand::SeedableRng;
 use rand_distr::{Distribution, Gamma};
@@ -61,6 +62,15 @@ fn synthetic(alpha_true: f64, b: f64, samples: usize, seed: u64, lim: f64) -> Ru
         heating_factor: Vec::new(),
         loss_factor: Vec::new(),
     }
+}
+
+/// What `figure` makes of the records of each point (one slice per point).
+fn reduce_records(figure: &dyn Figure, per_point: &[(&Point, &[RunRecord])]) -> Reduced {
+    let runs: Vec<(&Point, Vec<&RunRecord>)> = per_point
+        .iter()
+        .map(|&(p, records)| (p, records.iter().collect()))
+        .collect();
+    figure.reduce(&runs).unwrap()
 }
 
 /// A figure's CSV as rows of named cells (a quoted field may hold commas).
@@ -289,11 +299,7 @@ fn the_cluster_lifetime_is_the_decay_time_of_the_label_correlation() {
     let frozen: Vec<RunRecord> = (0..3)
         .map(|k| with_lifetime(&points[1], k, f64::INFINITY, 0.01))
         .collect();
-    let runs = vec![
-        (&points[0], decaying.iter().collect()),
-        (&points[1], frozen.iter().collect()),
-    ];
-    let reduced = figure.reduce(&runs).unwrap();
+    let reduced = reduce_records(figure, &[(&points[0], &decaying), (&points[1], &frozen)]);
     let t = Table::parse(&reduced.csv);
     for column in ["delta", "r", "n", "lifetime_s", "lifetime_err_s"] {
         assert!(
@@ -414,11 +420,7 @@ fn the_runaway_times_and_factors_are_those_of_the_records() {
     let some: Vec<RunRecord> = (0..3)
         .map(|k| record(&points[1], k, (k > 0).then_some(0.5), 1.5))
         .collect();
-    let runs = vec![
-        (&points[0], all.iter().collect()),
-        (&points[1], some.iter().collect()),
-    ];
-    let reduced = figure.reduce(&runs).unwrap();
+    let reduced = reduce_records(figure, &[(&points[0], &all), (&points[1], &some)]);
     let t = Table::parse(&reduced.csv);
     let col = |k: usize, name: &str| t.number(k, name);
     assert_eq!(col(0, "ran_away"), 3.0);
@@ -466,11 +468,7 @@ fn fig2_tabulates_the_mean_ratio_of_steady_points_and_no_value_for_the_others() 
     let mixed: Vec<RunRecord> = (0..8)
         .map(|k| with_ratio(&points[1], k, 1.2, k >= 3))
         .collect();
-    let runs = vec![
-        (&points[0], steady.iter().collect()),
-        (&points[1], mixed.iter().collect()),
-    ];
-    let reduced = figure.reduce(&runs).unwrap();
+    let reduced = reduce_records(figure, &[(&points[0], &steady), (&points[1], &mixed)]);
     let t = Table::parse(&reduced.csv);
     let mean = t.number(0, "t_ratio");
     let err = t.number(0, "t_ratio_err");
@@ -510,11 +508,7 @@ fn fig3_gives_alpha_where_every_run_is_steady_and_keeps_the_others_apart() {
             ..synthetic(1.3, 2.0, 40_000, 300 + k, 12.0)
         })
         .collect();
-    let runs = vec![
-        (&points[0], steady.iter().collect()),
-        (&points[1], mixed.iter().collect()),
-    ];
-    let reduced = figure.reduce(&runs).unwrap();
+    let reduced = reduce_records(figure, &[(&points[0], &steady), (&points[1], &mixed)]);
     let t = Table::parse(&reduced.csv);
     let a = t.number(0, "alpha");
     let e = t.number(0, "alpha_err");
@@ -558,12 +552,12 @@ fn nu_scaling_fits_the_exponent_of_records_that_follow_a_power_law() {
                 .collect()
         })
         .collect();
-    let runs: Vec<_> = points
+    let per_point: Vec<(&Point, &[RunRecord])> = points
         .iter()
         .zip(&records)
-        .map(|(p, r)| (p, r.iter().collect()))
+        .map(|(p, r)| (p, &r[..]))
         .collect();
-    let reduced = figure.reduce(&runs).unwrap();
+    let reduced = reduce_records(figure, &per_point);
     let exponents = reduced.json["exponents"].as_array().unwrap();
     assert_eq!(exponents.len(), 2);
     for e in exponents {

@@ -316,9 +316,7 @@ impl PySimulation {
         }
         Ok(())
     }
-}
 
-impl PySimulation {
     /// A gas the engine stopped goes no further (nor is it saved).
     fn refuse_if_stopped(&self) -> PyResult<()> {
         match &self.stopped {

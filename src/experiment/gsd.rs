@@ -69,6 +69,37 @@ const NAMES: [&str; 14] = [
     "log/granular_gas/kinetic_energy",
 ];
 
+/// Ids of the chunks: their places in [`NAMES`].
+const STEP: u16 = 0;
+const DIMENSIONS: u16 = 1;
+const BOX: u16 = 2;
+const N: u16 = 3;
+const TYPES: u16 = 4;
+const TYPEID: u16 = 5;
+const DIAMETER: u16 = 6;
+const MASS: u16 = 7;
+const POSITION: u16 = 8;
+const VELOCITY: u16 = 9;
+const TIME: u16 = 10;
+const TEMPERATURE: u16 = 11;
+const COLLISIONS: u16 = 12;
+const KINETIC_ENERGY: u16 = 13;
+
+/// `points` as N × 3 little-endian float32 with z = 0.
+fn xyz(points: impl Iterator<Item = [f32; 2]>) -> Vec<u8> {
+    points
+        .flat_map(|[x, y]| [x, y, 0.0])
+        .flat_map(f32::to_le_bytes)
+        .collect()
+}
+
+/// `value` `n` times, little-endian float32.
+fn repeated(value: f32, n: usize) -> Vec<u8> {
+    std::iter::repeat_n(value.to_le_bytes(), n)
+        .flatten()
+        .collect()
+}
+
 /// One index entry (32 bytes on the disk).
 struct Entry {
     frame: u64,
@@ -148,55 +179,59 @@ impl GsdWriter {
                 ),
             });
         }
-        let frame = self.frames;
         let l = state.side;
         let half = 0.5 * l;
-        let first = frame == 0;
-        let mut xyz = Vec::with_capacity(12 * n);
-        let position = |xyz: &mut Vec<u8>| {
-            xyz.clear();
-            for p in &state.positions {
-                // centred, and kept inside [-L/2, L/2) after rounding to f32
-                for x in [p[0] - half, p[1] - half] {
-                    let x = x as f32;
-                    let x = if x >= half as f32 { -(half as f32) } else { x };
-                    xyz.extend_from_slice(&x.to_le_bytes());
-                }
-                xyz.extend_from_slice(&0f32.to_le_bytes());
-            }
+        // centred, and kept inside [-L/2, L/2) after rounding to f32
+        let centred = |x: f64| {
+            let x = (x - half) as f32;
+            if x >= half as f32 { -(half as f32) } else { x }
         };
+        let positions = xyz(state
+            .positions
+            .iter()
+            .map(|p| [centred(p[0]), centred(p[1])]));
+        let velocities = xyz(state.velocities.iter().map(|v| [v[0] as f32, v[1] as f32]));
+        let cell: Vec<u8> = [l as f32, l as f32, 0.0, 0.0, 0.0, 0.0]
+            .into_iter()
+            .flat_map(f32::to_le_bytes)
+            .collect();
         let result = (|| -> io::Result<()> {
-            self.chunk(0, Type::Uint64, 1, 1, &info.collisions.to_le_bytes())?;
-            self.chunk(1, Type::Uint8, 1, 1, &[2])?;
-            let b: Vec<u8> = [l as f32, l as f32, 0.0, 0.0, 0.0, 0.0]
-                .iter()
-                .flat_map(|v| v.to_le_bytes())
-                .collect();
-            self.chunk(2, Type::Float, 6, 1, &b)?;
-            self.chunk(3, Type::Uint32, 1, 1, &(n as u32).to_le_bytes())?;
-            if first {
-                self.chunk(4, Type::Int8, 1, 2, b"A\0")?;
-                self.chunk(5, Type::Uint32, n as u64, 1, &vec![0; 4 * n])?;
-                let d = (2.0 * state.radius) as f32;
-                let d: Vec<u8> = std::iter::repeat_n(d.to_le_bytes(), n).flatten().collect();
-                self.chunk(6, Type::Float, n as u64, 1, &d)?;
-                let m = (self.mass as f32).to_le_bytes();
-                let m: Vec<u8> = std::iter::repeat_n(m, n).flatten().collect();
-                self.chunk(7, Type::Float, n as u64, 1, &m)?;
+            let m = n as u64;
+            self.chunk(STEP, Type::Uint64, 1, 1, &info.collisions.to_le_bytes())?;
+            self.chunk(DIMENSIONS, Type::Uint8, 1, 1, &[2])?;
+            self.chunk(BOX, Type::Float, 6, 1, &cell)?;
+            self.chunk(N, Type::Uint32, 1, 1, &(n as u32).to_le_bytes())?;
+            if self.frames == 0 {
+                self.chunk(TYPES, Type::Int8, 1, 2, b"A\0")?;
+                self.chunk(TYPEID, Type::Uint32, m, 1, &vec![0; 4 * n])?;
+                let diameter = repeated((2.0 * state.radius) as f32, n);
+                self.chunk(DIAMETER, Type::Float, m, 1, &diameter)?;
+                self.chunk(MASS, Type::Float, m, 1, &repeated(self.mass as f32, n))?;
             }
-            position(&mut xyz);
-            self.chunk(8, Type::Float, n as u64, 3, &xyz)?;
-            xyz.clear();
-            for v in &state.velocities {
-                for c in [v[0] as f32, v[1] as f32, 0.0] {
-                    xyz.extend_from_slice(&c.to_le_bytes());
-                }
-            }
-            self.chunk(9, Type::Float, n as u64, 3, &xyz)?;
-            self.chunk(10, Type::Double, 1, 1, &state.time.to_le_bytes())?;
-            self.chunk(11, Type::Double, 1, 1, &info.temperature.to_le_bytes())?;
-            self.chunk(12, Type::Uint64, 1, 1, &info.collisions.to_le_bytes())?;
-            self.chunk(13, Type::Double, 1, 1, &info.kinetic_energy.to_le_bytes())
+            self.chunk(POSITION, Type::Float, m, 3, &positions)?;
+            self.chunk(VELOCITY, Type::Float, m, 3, &velocities)?;
+            self.chunk(TIME, Type::Double, 1, 1, &state.time.to_le_bytes())?;
+            self.chunk(
+                TEMPERATURE,
+                Type::Double,
+                1,
+                1,
+                &info.temperature.to_le_bytes(),
+            )?;
+            self.chunk(
+                COLLISIONS,
+                Type::Uint64,
+                1,
+                1,
+                &info.collisions.to_le_bytes(),
+            )?;
+            self.chunk(
+                KINETIC_ENERGY,
+                Type::Double,
+                1,
+                1,
+                &info.kinetic_energy.to_le_bytes(),
+            )
         })();
         result.map_err(|source| FileError::Io {
             path: self.part.clone(),
@@ -365,6 +400,26 @@ mod tests {
             .take_while(|s| !s.is_empty())
             .collect();
         assert_eq!(names, NAMES);
+        // every id is its name's place
+        let ids = [
+            (STEP, "configuration/step"),
+            (DIMENSIONS, "configuration/dimensions"),
+            (BOX, "configuration/box"),
+            (N, "particles/N"),
+            (TYPES, "particles/types"),
+            (TYPEID, "particles/typeid"),
+            (DIAMETER, "particles/diameter"),
+            (MASS, "particles/mass"),
+            (POSITION, "particles/position"),
+            (VELOCITY, "particles/velocity"),
+            (TIME, "log/time"),
+            (TEMPERATURE, "log/temperature"),
+            (COLLISIONS, "log/collisions"),
+            (KINETIC_ENERGY, "log/granular_gas/kinetic_energy"),
+        ];
+        for (id, name) in ids {
+            assert_eq!(NAMES[id as usize], name);
+        }
         let mut last = (0, 0);
         let mut positions = Vec::new();
         for k in 0..entries - 1 {
