@@ -157,13 +157,31 @@ def test_every_bad_value_and_type_raises_the_right_exception_naming_it(kwargs, e
     assert shown.lower() in message.lower() or shown in message.replace("1e-5", "0.00001"), message
 
 
+class Overdue(Exception):
+    """The fail-safe's alarm: the interrupt was not seen."""
+
+
 def test_ctrl_c_stops_advance_quickly_and_leaves_a_valid_gas():
+    # Python's own Ctrl-C handler, whatever the environment set (a shell's
+    # background job starts with SIGINT ignored), and an alarm that fails
+    # the test rather than let it run for ever if the interrupt is missed
+    def overdue(*_):
+        raise Overdue("no KeyboardInterrupt within 10 s")
+
+    before = signal.signal(signal.SIGINT, signal.default_int_handler)
+    before_alarm = signal.signal(signal.SIGALRM, overdue)
+    signal.alarm(10)
     sim = gg.Simulation(preset="elastic", seed=1)
     timer = threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGINT))
     started = time.monotonic()
     timer.start()
-    with pytest.raises(KeyboardInterrupt):
-        sim.advance(1e6)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            sim.advance(1e6)
+    finally:
+        signal.alarm(0)
+        signal.signal(signal.SIGALRM, before_alarm)
+        signal.signal(signal.SIGINT, before)
     waited = time.monotonic() - started
     assert waited < 0.3 + 1.0, waited
     t = sim.time
