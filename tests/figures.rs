@@ -14,7 +14,7 @@ use granular_gas::figures::plan::{Budget, Point};
 use granular_gas::figures::{Figure, Reduced};
 use libm::tgamma as gamma;
 use rand::SeedableRng;
-use rand_distr::{Distribution, Gamma};
+use rand_distr::{Distribution, Gamma, Normal};
 use rand_pcg::Pcg64Mcg;
 
 /// A record whose window histogram holds `samples` draws of
@@ -71,6 +71,16 @@ fn reduce_records(figure: &dyn Figure, per_point: &[(&Point, &[RunRecord])]) -> 
         .map(|&(p, records)| (p, records.iter().collect()))
         .collect();
     figure.reduce(&runs).unwrap()
+}
+
+/// What `figure` makes of `records[k]` as the runs of `points[k]`.
+fn reduce_each(figure: &dyn Figure, points: &[Point], records: &[Vec<RunRecord>]) -> Reduced {
+    let per_point: Vec<(&Point, &[RunRecord])> = points
+        .iter()
+        .zip(records)
+        .map(|(p, r)| (p, &r[..]))
+        .collect();
+    reduce_records(figure, &per_point)
 }
 
 /// A figure's CSV as rows of named cells (a quoted field may hold commas).
@@ -552,12 +562,7 @@ fn nu_scaling_fits_the_exponent_of_records_that_follow_a_power_law() {
                 .collect()
         })
         .collect();
-    let per_point: Vec<(&Point, &[RunRecord])> = points
-        .iter()
-        .zip(&records)
-        .map(|(p, r)| (p, &r[..]))
-        .collect();
-    let reduced = reduce_records(figure, &per_point);
+    let reduced = reduce_each(figure, &points, &records);
     let exponents = reduced.json["exponents"].as_array().unwrap();
     assert_eq!(exponents.len(), 2);
     for e in exponents {
@@ -568,4 +573,134 @@ fn nu_scaling_fits_the_exponent_of_records_that_follow_a_power_law() {
         let mf = e["mean_field"].as_f64().unwrap();
         assert!((mf + 2.0 / (3.0 - 2.0 * delta)).abs() < 1e-12);
     }
+}
+
+#[test]
+fn relaxation_fits_the_rate_of_records_that_relax_at_a_known_rate() {
+    // T/T_mf = (1 - (1 - 4^(-1/2)) e^(-λt))^(-2), the δ = 1 solution of
+    // Eq. 3 from 4 T_mf, at λ = 0.8 /s (not the mean field's H_dr / 2),
+    // each run with 1% independent noise on every sample: the fit returns
+    // λ within its bootstrap error and the late T_eq/T_mf is 1.
+    let figure = granular_gas::figures::find("relaxation").unwrap();
+    let points = figure.points(Budget::uniform(8));
+    let lambda = 0.8;
+    let noise = Normal::new(0.0, 0.01).unwrap();
+    let records: Vec<Vec<RunRecord>> = points
+        .iter()
+        .map(|p| {
+            let t_mf = p.params.mean_field().steady_temperature().unwrap();
+            (0..8)
+                .map(|k| {
+                    let mut rng = Pcg64Mcg::seed_from_u64(40 + k);
+                    let trace = (0..=240)
+                        .map(|j| {
+                            let t = 0.05 * j as f64;
+                            let y = 1.0 - 0.5 * (-lambda * t).exp();
+                            [t, t_mf * y.powi(-2) * (1.0 + noise.sample(&mut rng))]
+                        })
+                        .collect();
+                    RunRecord {
+                        key: p.key(),
+                        trace,
+                        ..synthetic(1.0, 1.0, 10, k, 4.0)
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    let reduced = reduce_each(figure, &points, &records);
+    let rates = reduced.json["rates"].as_array().unwrap();
+    assert_eq!(rates.len(), points.len());
+    for r in rates {
+        let rate = r["fitted_rate"].as_f64().unwrap();
+        let err = r["fitted_rate_err"].as_f64().unwrap();
+        assert!(err > 0.0 && err < 0.05, "bootstrap error {err}");
+        assert!(
+            (rate - lambda).abs() < 3.0 * err,
+            "r = {}: {rate} ± {err} against {lambda}",
+            r["r"]
+        );
+        let late = r["t_eq_over_t_mf_late"].as_f64().unwrap();
+        assert!((late - 1.0).abs() < 0.01, "{late}");
+    }
+    // the table starts at 4 T_mf, with Eq. 3 beside it
+    let t = Table::parse(&reduced.csv);
+    assert!((t.number(0, "T_over_Tmf_mean") - 4.0).abs() < 0.05);
+    assert!((t.number(0, "mean_field") - 4.0).abs() < 1e-9);
+}
+
+#[test]
+fn states_average_the_last_fifth_and_test_the_density_of_each_run() {
+    // four runs of 200 instants (dt 0.5 s): the crystalline fraction of run
+    // k is 0.2 + 0.1 k throughout (mean 0.35, standard error 0.0645);
+    // the density fluctuation is white noise about 0.3 in three runs and
+    // climbs from 0.3 to 3 in the fourth, which its test must catch.
+    let figure = granular_gas::figures::find("states").unwrap();
+    let points = figure.points(Budget::uniform(4));
+    let noise = Normal::new(0.0, 0.02).unwrap();
+    let records: Vec<RunRecord> = (0..4)
+        .map(|k| {
+            let mut rng = Pcg64Mcg::seed_from_u64(70 + k);
+            let density = (0..200)
+                .map(|j| {
+                    let trend = if k == 3 { 2.7 * j as f64 / 199.0 } else { 0.0 };
+                    0.3 + trend + noise.sample(&mut rng)
+                })
+                .collect();
+            RunRecord {
+                timeline: Some(TimelineRecord {
+                    dt: 0.5,
+                    crystalline: vec![0.2 + 0.1 * k as f64; 200],
+                    density_fluctuation: density,
+                    ..TimelineRecord::default()
+                }),
+                ..with_ratio(&points[0], k as usize, 1.0 + 0.01 * k as f64, true)
+            }
+        })
+        .collect();
+    let reduced = reduce_records(figure, &[(&points[0], &records)]);
+    let t = Table::parse(&reduced.csv);
+    assert!((t.number(0, "crystalline_end") - 0.35).abs() < 1e-12);
+    let se = (((0.15f64).powi(2) * 2.0 + (0.05f64).powi(2) * 2.0) / 3.0 / 4.0).sqrt();
+    assert!((t.number(0, "crystalline_end_err") - se).abs() < 1e-12);
+    assert!((t.number(0, "t_ratio") - 1.015).abs() < 1e-12);
+    assert_eq!(t.cell(0, "density_steady_runs"), "3");
+    assert_eq!(t.cell(0, "not_stationary"), "0");
+    let d = t.number(0, "density_fluctuation_end");
+    // the last fifth: 0.3 in three runs, 0.3 + 2.7 (0.9 ... 1) in the fourth
+    let want = 0.3 + 2.7 * (160..200).map(|j| j as f64 / 199.0).sum::<f64>() / 40.0 / 4.0;
+    assert!((d - want).abs() < 0.01, "{d} against {want}");
+}
+
+#[test]
+fn v_floor_tabulates_the_records_means_and_no_value_for_unsteady_points() {
+    let figure = granular_gas::figures::find("v-floor").unwrap();
+    let points = figure.points(Budget::uniform(4));
+    // ratios 3.0 ... 3.3 and kurtoses 10, 12, 14, 16 with histograms drawn
+    // from α = 1.3; the second point has one run that failed its test
+    let record = |p: &Point, k: usize, steady: bool| RunRecord {
+        key: p.key(),
+        t_eq: Some((3.0 + 0.1 * k as f64) * 0.01),
+        t_mf: Some(0.01),
+        kurtosis: Some(10.0 + 2.0 * k as f64),
+        stationary: Some(steady),
+        ..synthetic(1.3, 2.0, 40_000, 500 + k as u64, 12.0)
+    };
+    let steady: Vec<RunRecord> = (0..4).map(|k| record(&points[0], k, true)).collect();
+    let mixed: Vec<RunRecord> = (0..4).map(|k| record(&points[1], k, k != 2)).collect();
+    let reduced = reduce_records(figure, &[(&points[0], &steady), (&points[1], &mixed)]);
+    let t = Table::parse(&reduced.csv);
+    assert!((t.number(0, "t_ratio") - 3.15).abs() < 1e-12);
+    // the variance of 3.0, 3.1, 3.2, 3.3 is 0.05 / 3
+    let se = (0.05f64 / 3.0 / 4.0).sqrt();
+    assert!((t.number(0, "t_ratio_err") - se).abs() < 1e-9);
+    assert!((t.number(0, "kurtosis") - 13.0).abs() < 1e-12);
+    let (a, e) = (t.number(0, "alpha"), t.number(0, "alpha_err"));
+    assert!((a - 1.3).abs() < 3.0 * e + 0.01, "α {a} ± {e}");
+    assert_eq!(t.cell(0, "stationary_runs"), "4");
+    assert_eq!(t.cell(1, "stationary_runs"), "3");
+    for column in ["t_ratio", "kurtosis", "alpha"] {
+        assert_eq!(t.cell(1, column), "", "{column} of a point not steady");
+    }
+    assert!(reduced.json["points"][1]["t_ratio"].is_null());
 }

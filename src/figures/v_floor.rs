@@ -82,6 +82,11 @@ impl Figure for VFloor {
             let (kurtosis, kurtosis_err) = mean_err(&kurt);
             let fit = alpha(recs, 5000 + k as u64);
             let (a, a_err) = fit.as_ref().map_or((f64::NAN, f64::NAN), |f| f.alpha);
+            // values only where every run passed its test (as in Fig. 2);
+            // the others are drawn graded and tabulated with their count
+            let steady = st.all_steady();
+            let cell = |v: f64| if steady { v.to_string() } else { String::new() };
+            let value = |v: f64| if steady { number(v) } else { None };
             let _ = writeln!(
                 csv,
                 "{},{},{},{},{},{},{},{},{},{},{},{}",
@@ -91,22 +96,20 @@ impl Figure for VFloor {
                 q.v_floor,
                 recs.len(),
                 st.stationary_runs,
-                ratio,
-                ratio_err,
-                kurtosis,
-                kurtosis_err,
-                a,
-                a_err
+                cell(ratio),
+                cell(ratio_err),
+                cell(kurtosis),
+                cell(kurtosis_err),
+                cell(a),
+                cell(a_err)
             );
             rows.push(json!({
                 "label": p.label, "delta": q.delta, "r": q.r, "n": q.n, "v_floor": q.v_floor,
-                "steadiness": st, "t_ratio": number(ratio), "t_ratio_err": number(ratio_err),
-                "kurtosis": number(kurtosis), "kurtosis_err": number(kurtosis_err),
-                "alpha": number(a), "alpha_err": number(a_err),
+                "steadiness": st, "t_ratio": value(ratio), "t_ratio_err": value(ratio_err),
+                "kurtosis": value(kurtosis), "kurtosis_err": value(kurtosis_err),
+                "alpha": value(a), "alpha_err": value(a_err),
                 "alpha_at_search_bound": at_search_bound(a),
             }));
-            // values only where every run passed its test
-            let steady = st.all_steady();
             let grade = Fill::grade(st.stationary_runs, st.runs);
             let e = |err: f64| if steady { err } else { 0.0 };
             let key = (q.delta.to_bits(), q.n);
