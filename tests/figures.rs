@@ -704,3 +704,201 @@ fn v_floor_tabulates_the_records_means_and_no_value_for_unsteady_points() {
     }
     assert!(reduced.json["points"][1]["t_ratio"].is_null());
 }
+
+#[test]
+fn fig3_inset_fits_alpha_and_the_unit_free_amplitude_of_a_known_distribution() {
+    // f = f0 exp(-B |v|^α) normalised has f0 B^(-1/α) = 1 / (2 Γ(1 + 1/α))
+    // in any velocity unit: 0.4620 at α = 1.3 (the paper's 7.6 and 18.9
+    // give 0.46 at α = 1.05)
+    let figure = granular_gas::figures::find("fig3-inset").unwrap();
+    let points = figure.points(Budget::uniform(6));
+    let records: Vec<RunRecord> = (0..6)
+        .map(|k| RunRecord {
+            key: points[0].key(),
+            stationary: Some(true),
+            ..synthetic(1.3, 2.0, 40_000, 600 + k, 12.0)
+        })
+        .collect();
+    let reduced = reduce_records(figure, &[(&points[0], &records)]);
+    let fit = &reduced.json["alpha"];
+    let (a, e) = (
+        fit["alpha"][0].as_f64().unwrap(),
+        fit["alpha"][1].as_f64().unwrap(),
+    );
+    assert!((a - 1.3).abs() < 3.0 * e + 0.01, "α {a} ± {e}");
+    let (u, ue) = (
+        fit["unit_free"][0].as_f64().unwrap(),
+        fit["unit_free"][1].as_f64().unwrap(),
+    );
+    let want = 1.0 / (2.0 * gamma(1.0 + 1.0 / 1.3));
+    assert!(
+        (u - want).abs() < 3.0 * ue + 0.005,
+        "{u} ± {ue} against {want}"
+    );
+    // the tabulated density integrates to one
+    let t = Table::parse(&reduced.csv);
+    let width = t.number(1, "v_over_rms") - t.number(0, "v_over_rms");
+    let total: f64 = (0..t.rows.len()).map(|k| t.number(k, "density")).sum();
+    assert!((total * width - 1.0).abs() < 0.01, "{}", total * width);
+}
+
+#[test]
+fn alpha_r02_gives_each_deltas_alpha_where_its_runs_are_steady() {
+    let figure = granular_gas::figures::find("alpha-r02").unwrap();
+    let points = figure.points(Budget::uniform(6));
+    let drawn = |p: &Point, alpha_true: f64, seed: u64, steady: bool| -> Vec<RunRecord> {
+        (0..6)
+            .map(|k| RunRecord {
+                key: p.key(),
+                stationary: Some(steady || k != 0),
+                ..synthetic(alpha_true, 2.0, 40_000, seed + k, 12.0)
+            })
+            .collect()
+    };
+    let records = [
+        drawn(&points[0], 1.8, 700, true),
+        drawn(&points[1], 1.1, 710, true),
+        drawn(&points[2], 1.5, 720, false),
+    ];
+    let reduced = reduce_each(figure, &points[..3], &records);
+    let t = Table::parse(&reduced.csv);
+    for (k, want) in [(0, 1.8), (1, 1.1)] {
+        let (a, e) = (t.number(k, "alpha"), t.number(k, "alpha_err"));
+        assert!((a - want).abs() < 3.0 * e + 0.01, "row {k}: α {a} ± {e}");
+    }
+    assert_eq!(t.cell(2, "alpha"), "", "one run not steady: no value");
+}
+
+/// Counts of `samples` draws of f ∝ exp(-|v|^α) in units of its rms, in the
+/// timeline's layout ([`timeline::BINS`] bins over ±[`timeline::RANGE`]).
+fn window_counts(alpha_true: f64, samples: usize, seed: u64) -> Vec<u64> {
+    let g = Gamma::new(1.0 / alpha_true, 1.0).unwrap();
+    let rms = (gamma(3.0 / alpha_true) / gamma(1.0 / alpha_true)).sqrt();
+    let mut rng = Pcg64Mcg::seed_from_u64(seed);
+    let mut counts = vec![0u64; timeline::BINS];
+    let width = 2.0 * timeline::RANGE / timeline::BINS as f64;
+    for k in 0..samples {
+        let x: f64 = g.sample(&mut rng);
+        let v = x.powf(1.0 / alpha_true) / rms * if k % 2 == 0 { 1.0 } else { -1.0 };
+        let j = ((v + timeline::RANGE) / width).floor();
+        if (0.0..timeline::BINS as f64).contains(&j) {
+            counts[j as usize] += 1;
+        }
+    }
+    counts
+}
+
+#[test]
+fn alpha_window_fits_each_window_of_the_timelines() {
+    // two windows: α = 1 (crystalline fraction 0.1) then α = 1.8 (0.4)
+    let figure = granular_gas::figures::find("alpha-window").unwrap();
+    let points = figure.points(Budget::uniform(4));
+    let records: Vec<RunRecord> = (0..4u64)
+        .map(|k| RunRecord {
+            key: points[0].key(),
+            timeline: Some(TimelineRecord {
+                dt: 0.1,
+                windows: [(1.0, 0.1), (1.8, 0.4)]
+                    .iter()
+                    .enumerate()
+                    .map(|(w, &(a, c))| timeline::VelocityWindow {
+                        t: [10.0 * w as f64, 10.0 * (w + 1) as f64],
+                        counts: window_counts(a, 30_000, 800 + 10 * k + w as u64),
+                        crystalline: c,
+                    })
+                    .collect(),
+                ..TimelineRecord::default()
+            }),
+            ..synthetic(1.0, 1.0, 10, k, 4.0)
+        })
+        .collect();
+    let reduced = reduce_records(figure, &[(&points[0], &records)]);
+    let t = Table::parse(&reduced.csv);
+    assert_eq!(t.rows.len(), 2);
+    for (k, (want, c)) in [(1.0, 0.1), (1.8, 0.4)].into_iter().enumerate() {
+        let (a, e) = (t.number(k, "alpha"), t.number(k, "alpha_err"));
+        assert!((a - want).abs() < 3.0 * e + 0.01, "window {k}: α {a} ± {e}");
+        assert!((t.number(k, "crystalline") - c).abs() < 1e-12);
+        assert_eq!(t.cell(k, "alpha_at_bound"), "false");
+    }
+}
+
+#[test]
+fn alpha_range_finds_the_same_alpha_over_every_range_of_a_pure_stretched_exponential() {
+    let figure = granular_gas::figures::find("alpha-range").unwrap();
+    let points = figure.points(Budget::uniform(6));
+    let records: Vec<Vec<RunRecord>> = (0..2)
+        .map(|j| {
+            (0..6)
+                .map(|k| RunRecord {
+                    key: points[j].key(),
+                    stationary: Some(j == 0 || k != 0),
+                    ..synthetic(1.3, 2.0, 40_000, 900 + 10 * j as u64 + k, 12.0)
+                })
+                .collect()
+        })
+        .collect();
+    let reduced = reduce_each(figure, &points[..2], &records);
+    let t = Table::parse(&reduced.csv);
+    let mut rows = 0;
+    for k in 0..t.rows.len() {
+        if t.cell(k, "label") == points[0].label {
+            rows += 1;
+            for (a, e) in [
+                ("alpha", "alpha_err"),
+                ("alpha_weighted", "alpha_weighted_err"),
+            ] {
+                let (a, e) = (t.number(k, a), t.number(k, e));
+                let v_max = t.number(k, "v_max");
+                assert!(
+                    (a - 1.3).abs() < 3.0 * e + 0.03,
+                    "v_max {v_max}: α {a} ± {e}"
+                );
+            }
+        } else {
+            assert_eq!(t.cell(k, "alpha"), "", "not steady: no value");
+            assert_eq!(t.cell(k, "alpha_weighted"), "");
+        }
+    }
+    assert!(rows >= 8, "{rows} ranges fitted");
+}
+
+#[test]
+fn cluster_shape_averages_the_clusters_of_each_run() {
+    // run A: clusters of 100 (anisotropy 0.5) and 50 disks (0.2) in every
+    // sample; run B: 300 (0.1) and 100 wrapping the box (no anisotropy)
+    let figure = granular_gas::figures::find("cluster-shape").unwrap();
+    let points = figure.points(Budget::uniform(2));
+    let run = |k: usize, clusters: Vec<(usize, Option<f64>, u8)>, crystalline: f64| RunRecord {
+        key: points[0].key(),
+        timeline: Some(TimelineRecord {
+            dt: 0.1,
+            label_mean: crystalline,
+            clusters: (0..5)
+                .map(|j| timeline::ClusterSample {
+                    t: j as f64,
+                    clusters: clusters.clone(),
+                })
+                .collect(),
+            ..TimelineRecord::default()
+        }),
+        ..synthetic(1.0, 1.0, 10, k as u64, 4.0)
+    };
+    let records = [
+        run(0, vec![(100, Some(0.5), 0), (50, Some(0.2), 0)], 0.3),
+        run(1, vec![(300, Some(0.1), 0), (100, None, 1)], 0.5),
+    ];
+    let reduced = reduce_records(figure, &[(&points[0], &records)]);
+    let t = Table::parse(&reduced.csv);
+    let close = |name: &str, want: f64| {
+        let got = t.number(0, name);
+        assert!((got - want).abs() < 1e-12, "{name}: {got} against {want}");
+    };
+    close("clusters", 2.0);
+    close("mean_size", (75.0 + 200.0) / 2.0);
+    close("largest_share", (100.0 / 150.0 + 0.75) / 2.0);
+    // size-weighted: (0.5·100 + 0.2·50)/150 = 0.4 and 0.1
+    close("anisotropy", 0.25);
+    close("wrapping_share", (0.0 + 0.25) / 2.0);
+    close("crystalline", 0.4);
+}
