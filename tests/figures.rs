@@ -306,8 +306,14 @@ fn the_cluster_lifetime_is_the_decay_time_of_the_label_correlation() {
         .enumerate()
         .map(|(k, &tau)| with_lifetime(&points[0], k, tau, 0.01))
         .collect();
+    // the second point (δ = 0, 2 s runs) has its correlations from 0.5 s:
+    // a third of its 1.5 s window is the longest lag a lifetime is read at
     let frozen: Vec<RunRecord> = (0..3)
-        .map(|k| with_lifetime(&points[1], k, f64::INFINITY, 0.01))
+        .map(|k| {
+            let mut r = with_lifetime(&points[1], k, f64::INFINITY, 0.01);
+            r.timeline.as_mut().unwrap().steady_from = 0.5;
+            r
+        })
         .collect();
     let reduced = reduce_records(figure, &[(&points[0], &decaying), (&points[1], &frozen)]);
     let t = Table::parse(&reduced.csv);
@@ -332,10 +338,16 @@ fn the_cluster_lifetime_is_the_decay_time_of_the_label_correlation() {
     // in collisions per disk at 100 collisions per disk per second
     let coll = t.number(0, "lifetime_collisions");
     assert!((coll - 100.0 * life).abs() < 1e-9);
-    // a label that never decays gives the longest lag as a lower bound
+    // a label that never decays gives the longest lag as a lower bound:
+    // a third of the window, not the longest lag recorded
+    assert!((timeline::LAGS - 1) as f64 * 0.01 > 1.9);
     assert_eq!(t.cell(1, "lifetime_bound"), "longer");
     let bound = t.number(1, "lifetime_s");
-    assert!((bound - (timeline::LAGS - 1) as f64 * 0.01).abs() < 1e-9);
+    assert!((bound - 0.5).abs() < 1e-9, "{bound}");
+    assert!((t.number(1, "longest_lag_s") - 0.5).abs() < 1e-9);
+    // and the elastic baseline is a point of the figure
+    let elastic = points.last().unwrap();
+    assert_eq!((elastic.params.r, elastic.params.h_dr), (1.0, 0.0));
 }
 
 /// Every figure, drawn from the records of a smoke ensemble (real runs of
@@ -869,10 +881,21 @@ fn cluster_shape_averages_the_clusters_of_each_run() {
     // sample; run B: 300 (0.1) and 100 wrapping the box (no anisotropy)
     let figure = granular_gas::figures::find("cluster-shape").unwrap();
     let points = figure.points(Budget::uniform(2));
+    // its crystalline fraction (1000 instants 0.1 s apart, the clusters
+    // taken after 40 s): white noise in run A, still growing in run B
+    let noise = Normal::new(0.0, 0.01).unwrap();
     let run = |k: usize, clusters: Vec<(usize, Option<f64>, u8)>, crystalline: f64| RunRecord {
         key: points[0].key(),
         timeline: Some(TimelineRecord {
             dt: 0.1,
+            crystalline: {
+                let mut rng = Pcg64Mcg::seed_from_u64(1000 + k as u64);
+                (0..1000)
+                    .map(|j| {
+                        crystalline * (1.0 + k as f64 * j as f64 / 999.0) + noise.sample(&mut rng)
+                    })
+                    .collect()
+            },
             label_mean: crystalline,
             clusters: (0..5)
                 .map(|j| timeline::ClusterSample {
@@ -901,4 +924,5 @@ fn cluster_shape_averages_the_clusters_of_each_run() {
     close("anisotropy", 0.25);
     close("wrapping_share", (0.0 + 0.25) / 2.0);
     close("crystalline", 0.4);
+    assert_eq!(t.cell(0, "crystalline_steady_runs"), "1");
 }

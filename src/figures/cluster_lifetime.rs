@@ -2,8 +2,9 @@
 //! crystalline label (how long a disk stays in a crystal) and of the
 //! coarse-grained density field (how long the pattern of clusters and voids
 //! lasts), at N = 11025 for δ = 1 against δ = 0, -0.25, -0.5 and r = 0.97
-//! and 0.9. The paper: at δ = 1 the clusters persist, at δ ≤ 0 they appear
-//! and disappear.
+//! and 0.9, beside an elastic, undriven gas of the same size and density
+//! (the baseline: how long the density fluctuations of a fluid last). The
+//! paper: at δ = 1 the clusters persist, at δ ≤ 0 they appear and disappear.
 
 use std::fmt::Write as _;
 
@@ -12,7 +13,7 @@ use serde_json::json;
 use super::distribution::mean_err;
 use super::ensemble::{RunRecord, timelines};
 use super::plan::{Budget, Point, base, point};
-use super::plot::{COLORS, Chart, Panel, Series};
+use super::plot::{COLORS, Chart, Panel, Series, Stroke};
 use super::{Figure, Reduced};
 use crate::analysis::correlation::{Decay, decay_time};
 use crate::experiment::report::collision_frequency;
@@ -41,6 +42,32 @@ pub fn lifetime_run(n: usize, r: f64, delta: f64) -> Params {
         transient: Some(transient),
         ..base(n)
     }
+}
+
+/// The elastic baseline: N = 11025 hard disks at ν = 0.34, r = 1 and no
+/// driving, at the temperature of the δ = 0, r = 0.9 gas (Eq. 4), on the
+/// course of the δ ≤ 0 runs (2 s, correlations after 0.5 s). In collisions
+/// per disk its lifetimes do not depend on the temperature.
+pub fn elastic_baseline(n: usize) -> Params {
+    let driven = lifetime_run(n, 0.9, 0.0);
+    Params {
+        r: 1.0,
+        h_dr: 0.0,
+        t0: driven.mean_field().steady_temperature(),
+        ..driven
+    }
+}
+
+/// The lags a lifetime is read from: up to a third of the window after the
+/// transient (a decay slower than that is only a bound, `longer`).
+fn within_a_third_of_the_window<'a>(
+    acf: &'a [Option<f64>],
+    dt: f64,
+    window: f64,
+) -> &'a [Option<f64>] {
+    // (a lag of exactly a third counts: 0.5 s / 0.01 s is 49.999...)
+    let lags = ((window / 3.0 / dt * (1.0 + 1e-9)).floor() as usize + 1).min(acf.len());
+    &acf[..lags]
 }
 
 /// The cluster-lifetime study.
@@ -103,13 +130,18 @@ impl Figure for ClusterLifetime {
                 v.push(point(format!("N=11025,r={r},delta={delta}"), p, b));
             }
         }
+        v.push(point(
+            "N=11025,elastic".to_string(),
+            elastic_baseline(11025),
+            b,
+        ));
         v
     }
 
     fn reduce(&self, runs: &[(&Point, Vec<&RunRecord>)]) -> Result<Reduced, String> {
         let mut csv = String::from(
             "delta,r,n,runs,lifetime_s,lifetime_err_s,lifetime_bound,lifetime_collisions,\
-             density_lifetime_s,density_lifetime_err_s,density_lifetime_bound,crystalline_mean,collision_frequency,lag_s\n",
+             density_lifetime_s,density_lifetime_err_s,density_lifetime_bound,crystalline_mean,collision_frequency,lag_s,longest_lag_s\n",
         );
         let mut points_json = Vec::new();
         let (mut label_series, mut density_series) = (Vec::new(), Vec::new());
@@ -120,8 +152,18 @@ impl Figure for ClusterLifetime {
             }
             let prm = &p.params;
             let dt = tl[0].dt;
-            let labels: Vec<&[Option<f64>]> = tl.iter().map(|t| t.label_acf.as_slice()).collect();
-            let fields: Vec<&[Option<f64>]> = tl.iter().map(|t| t.density_acf.as_slice()).collect();
+            let window = prm.t_end - tl[0].steady_from;
+            let labels: Vec<&[Option<f64>]> = tl
+                .iter()
+                .map(|t| within_a_third_of_the_window(&t.label_acf, dt, window))
+                .collect();
+            let fields: Vec<&[Option<f64>]> = tl
+                .iter()
+                .map(|t| within_a_third_of_the_window(&t.density_acf, dt, window))
+                .collect();
+            let longest = labels
+                .first()
+                .map_or(0.0, |a| a.len().saturating_sub(1) as f64 * dt);
             let (life, bound, life_err) = lifetime(&labels, dt);
             let (d_life, d_bound, d_err) = lifetime(&fields, dt);
             // Over the window (the gas after the transient), else the run.
@@ -136,7 +178,7 @@ impl Figure for ClusterLifetime {
             let cryst = mean_err(&tl.iter().map(|t| t.label_mean).collect::<Vec<_>>()).0;
             let _ = writeln!(
                 csv,
-                "{},{},{},{},{life},{life_err},{bound},{},{d_life},{d_err},{d_bound},{cryst},{omega},{dt}",
+                "{},{},{},{},{life},{life_err},{bound},{},{d_life},{d_err},{d_bound},{cryst},{omega},{dt},{longest}",
                 prm.delta,
                 prm.r,
                 prm.n,
@@ -149,7 +191,7 @@ impl Figure for ClusterLifetime {
                 "lifetime_collisions": life * omega, "density_lifetime_s": d_life,
                 "density_lifetime_err_s": d_err, "density_lifetime_bound": d_bound,
                 "crystalline_mean": cryst, "collision_frequency": omega,
-                "steady_from_s": tl[0].steady_from, "lag_s": dt}),
+                "steady_from_s": tl[0].steady_from, "lag_s": dt, "longest_lag_s": longest}),
             );
             let curve = |acf: Vec<Option<f64>>| -> Vec<(f64, f64)> {
                 acf.iter()
@@ -157,15 +199,21 @@ impl Figure for ClusterLifetime {
                     .filter_map(|(j, c)| c.map(|c| (j as f64 * dt * omega, c)))
                     .collect()
             };
-            let c = COLORS[k % 4];
-            // one legend entry per δ (solid r = 0.97); r = 0.9 dashed
-            let name = if prm.r == RESTITUTIONS[0] {
+            let elastic = prm.r == 1.0;
+            let c = if elastic { COLORS[6] } else { COLORS[k % 4] };
+            // one legend entry per δ (solid r = 0.97); r = 0.9 dashed; the
+            // elastic baseline dotted
+            let name = if elastic {
+                "elastic, undriven (baseline)".to_string()
+            } else if prm.r == RESTITUTIONS[0] {
                 format!("δ = {}", prm.delta)
             } else {
                 String::new()
             };
             let line = |name: String, pts| {
-                if prm.r == RESTITUTIONS[0] {
+                if elastic {
+                    Series::line(name, pts, c).stroke(Stroke::Dotted)
+                } else if prm.r == RESTITUTIONS[0] {
                     Series::line(name, pts, c)
                 } else {
                     Series::dashed(name, pts, c)
@@ -208,7 +256,7 @@ impl Figure for ClusterLifetime {
             json: json!({"figure": self.name(), "points": points_json,
                 "method": "C(τ) of each disk's crystalline label (q6 ≥ 0.7) and of the density field (cells of 8 diameters), \
                     over the instants after the transient; lifetime: where the run-averaged C falls below 1/e \
-                    (bound longer: it stays above 1/e to the longest lag, a third of the run; bound shorter: it falls below \
+                    (bound longer: it stays above 1/e to the longest lag, a third of the window after the transient; bound shorter: it falls below \
                     within the first lag, lag_s); error: standard error of the runs' own decay times (none for a bound)"}),
             panels: vec![
                 Panel {

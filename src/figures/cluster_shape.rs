@@ -3,7 +3,11 @@
 //! disks, at least 10), their sizes, the share of the largest, and their
 //! shape anisotropy from the gyration tensor, over the instants after the
 //! transient of several runs, and at r = 0.6 for three TC durations. The
-//! paper: at r = 0.6 the clusters are smaller and less symmetric.
+//! paper: at r = 0.6 the clusters are smaller and less symmetric. Each gas
+//! is measured once its crystalline fraction has stopped growing: r = 0.97
+//! condenses within 40 s, r = 0.6 coarsens for about 200 s, so its runs
+//! last 600 s and its clusters are taken after 300 s; the stationarity test
+//! of the crystalline fraction over those instants says whether it did.
 
 use std::fmt::Write as _;
 
@@ -11,7 +15,7 @@ use serde_json::json;
 
 use super::cluster_lifetime::lifetime_run;
 use super::distribution::mean_err;
-use super::ensemble::{RunRecord, timelines};
+use super::ensemble::{RunRecord, steady_after, timelines};
 use super::plan::{Budget, Point, point};
 use super::plot::{COLORS, Chart, MARKERS, Panel, Series, finite};
 use super::{Figure, Reduced};
@@ -22,6 +26,28 @@ pub const RESTITUTIONS: [f64; 2] = [0.97, 0.6];
 /// TC durations beside the default 10⁻⁵ s at r = 0.6, s: whether the TC
 /// model, which makes collisions in dense clusters elastic, shapes them.
 pub const TC_SCAN: [f64; 2] = [1e-6, 1e-4];
+
+/// The r = 0.6 gas: 600 s, clusters after 300 s (it coarsens for about
+/// 200 s; 600 s of N = 11025 at r = 0.6 cost about a minute, the gas being
+/// cold).
+pub fn coarsened_run(n: usize, r: f64) -> Params {
+    Params {
+        t_end: 600.0,
+        transient: Some(300.0),
+        ..lifetime_run(n, r, 1.0)
+    }
+}
+
+/// The run of restitution `r`: [`lifetime_run`] for the quickly condensing
+/// r = 0.97 (the same runs as `cluster-lifetime` and `states`), else
+/// [`coarsened_run`].
+fn shape_run(r: f64) -> Params {
+    if r >= 0.9 {
+        lifetime_run(11025, r, 1.0)
+    } else {
+        coarsened_run(11025, r)
+    }
+}
 
 /// Edges of the size classes of the chart, disks (the last class open).
 const SIZE_CLASSES: [f64; 9] = [
@@ -63,12 +89,12 @@ impl Figure for ClusterShape {
     fn points(&self, b: Budget) -> Vec<Point> {
         let mut v: Vec<Point> = RESTITUTIONS
             .iter()
-            .map(|&r| point(format!("N=11025,r={r}"), lifetime_run(11025, r, 1.0), b))
+            .map(|&r| point(format!("N=11025,r={r}"), shape_run(r), b))
             .collect();
         for t_c in TC_SCAN {
             let p = Params {
                 t_c,
-                ..lifetime_run(11025, 0.6, 1.0)
+                ..shape_run(0.6)
             };
             // half the runs: the scan asks whether t_c moves the clusters
             // at all, not their numbers to the last digit
@@ -82,7 +108,8 @@ impl Figure for ClusterShape {
     fn reduce(&self, runs: &[(&Point, Vec<&RunRecord>)]) -> Result<Reduced, String> {
         let mut csv = String::from(
             "r,delta,t_c,n,runs,clusters,clusters_err,mean_size,mean_size_err,largest_share,largest_share_err,\
-             anisotropy,anisotropy_err,wrapping_share,crystalline,crystalline_err\n",
+             anisotropy,anisotropy_err,wrapping_share,crystalline,crystalline_err,t_end_s,clusters_from_s,\
+             crystalline_steady_runs\n",
         );
         let mut points_json = Vec::new();
         let (mut counts_series, mut shape_series) = (Vec::new(), Vec::new());
@@ -144,19 +171,28 @@ impl Figure for ClusterShape {
             let (a, ae) = stat(|x| x.anisotropy);
             let (w, _) = stat(|x| x.wrapping_share);
             let (x, xe) = stat(|x| x.crystalline);
+            // the state measured is steady when the crystalline fraction
+            // has stopped growing over the instants the clusters come from
+            let from = prm.transient_time();
+            let steady = tl
+                .iter()
+                .filter(|t| steady_after(t, &t.crystalline, from))
+                .count();
             let _ = writeln!(
                 csv,
-                "{},{},{},{},{},{c},{ce},{s},{se},{l},{le},{a},{ae},{w},{x},{xe}",
+                "{},{},{},{},{},{c},{ce},{s},{se},{l},{le},{a},{ae},{w},{x},{xe},{},{from},{steady}",
                 prm.r,
                 prm.delta,
                 prm.t_c,
                 prm.n,
-                records.len()
+                records.len(),
+                prm.t_end
             );
             points_json.push(json!({"r": prm.r, "delta": prm.delta, "t_c": prm.t_c, "n": prm.n, "runs": records.len(),
                 "clusters": c, "clusters_err": ce, "mean_size": s, "mean_size_err": se,
                 "largest_share": l, "largest_share_err": le, "anisotropy": a, "anisotropy_err": ae,
-                "wrapping_share": w, "crystalline": x, "crystalline_err": xe}));
+                "wrapping_share": w, "crystalline": x, "crystalline_err": xe,
+                "t_end_s": prm.t_end, "clusters_from_s": from, "crystalline_steady_runs": steady}));
             // Over runs, class by class (a class a run never had is no
             // count of zero for its shape).
             let (mut counts, mut counts_err, mut shapes, mut shapes_err) =

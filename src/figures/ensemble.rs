@@ -144,6 +144,14 @@ impl Steadiness {
     }
 }
 
+/// Whether the per-instant `series` of timeline `t` (its crystalline
+/// fraction or density fluctuation) passes the stationarity test from
+/// `from` s on: the observable of a claim tested as T is.
+pub fn steady_after(t: &TimelineRecord, series: &[f64], from: f64) -> bool {
+    let start = ((from / t.dt).ceil() as usize).min(series.len());
+    crate::analysis::stationarity::stationarity(&series[start..]).is_some_and(|v| v.stationary)
+}
+
 /// The timelines of `records`, or why they are missing.
 pub fn timelines<'a>(
     label: &str,

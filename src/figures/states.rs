@@ -10,12 +10,11 @@ use serde_json::json;
 
 use super::cluster_lifetime::lifetime_run;
 use super::distribution::mean_err;
-use super::ensemble::{RunRecord, timelines};
+use super::ensemble::{RunRecord, steady_after, timelines};
 use super::fig2::t_ratios;
 use super::plan::{Budget, Point, base, point};
 use super::plot::{COLORS, Chart, Panel, STROKES, Series};
 use super::{Figure, Reduced};
-use crate::analysis::stationarity::stationarity;
 use crate::physics::Params;
 
 /// The states, with the paper's words for each.
@@ -99,10 +98,7 @@ impl Figure for States {
             let from = prm.transient_time();
             let density_steady = tl
                 .iter()
-                .filter(|t| {
-                    let start = ((from / t.dt).ceil() as usize).min(t.density_fluctuation.len());
-                    stationarity(&t.density_fluctuation[start..]).is_some_and(|v| v.stationary)
-                })
+                .filter(|t| steady_after(t, &t.density_fluctuation, from))
                 .count();
             let _ = writeln!(
                 csv,
