@@ -60,11 +60,7 @@ pub fn elastic_baseline(n: usize) -> Params {
 
 /// The lags a lifetime is read from: up to a third of the window after the
 /// transient (a decay slower than that is only a bound, `longer`).
-fn within_a_third_of_the_window<'a>(
-    acf: &'a [Option<f64>],
-    dt: f64,
-    window: f64,
-) -> &'a [Option<f64>] {
+fn within_a_third_of_the_window(acf: &[Option<f64>], dt: f64, window: f64) -> &[Option<f64>] {
     // (a lag of exactly a third counts: 0.5 s / 0.01 s is 49.999...)
     let lags = ((window / 3.0 / dt * (1.0 + 1e-9)).floor() as usize + 1).min(acf.len());
     &acf[..lags]
