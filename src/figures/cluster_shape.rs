@@ -3,11 +3,13 @@
 //! disks, at least 10), their sizes, the share of the largest, and their
 //! shape anisotropy from the gyration tensor, over the instants after the
 //! transient of several runs, and at r = 0.6 for three TC durations. The
-//! paper: at r = 0.6 the clusters are smaller and less symmetric. Each gas
-//! is measured once its crystalline fraction has stopped growing: r = 0.97
-//! condenses within 40 s, r = 0.6 coarsens for about 200 s, so its runs
-//! last 600 s and its clusters are taken after 300 s; the stationarity test
-//! of the crystalline fraction over those instants says whether it did.
+//! paper: at r = 0.6 the clusters are smaller and less symmetric "in the
+//! steady state". r = 0.97 condenses within 40 s and is measured over
+//! 40-100 s; r = 0.6 coarsens for about 200 s, so it is measured twice:
+//! while its clusters form (40-100 s, with the TC scan) and once its
+//! crystalline fraction has stopped growing (200-350 s). The stationarity
+//! test of the crystalline fraction over each point's instants says
+//! whether the state measured was steady.
 
 use std::fmt::Write as _;
 
@@ -27,25 +29,16 @@ pub const RESTITUTIONS: [f64; 2] = [0.97, 0.6];
 /// model, which makes collisions in dense clusters elastic, shapes them.
 pub const TC_SCAN: [f64; 2] = [1e-6, 1e-4];
 
-/// The r = 0.6 gas: 600 s, clusters after 300 s (it coarsens for about
-/// 200 s; 600 s of N = 11025 at r = 0.6 cost about a minute, the gas being
-/// cold).
+/// The r = 0.6 gas once coarsened: 350 s, clusters after 200 s (its
+/// crystalline fraction stops growing after about 180 s; 350 s of
+/// N = 11025 at r = 0.6 are about 10⁹ collisions, 10-15 minutes on one
+/// core, the clustered gas colliding fifty times more often than the
+/// homogeneous one).
 pub fn coarsened_run(n: usize, r: f64) -> Params {
     Params {
-        t_end: 600.0,
-        transient: Some(300.0),
+        t_end: 350.0,
+        transient: Some(200.0),
         ..lifetime_run(n, r, 1.0)
-    }
-}
-
-/// The run of restitution `r`: [`lifetime_run`] for the quickly condensing
-/// r = 0.97 (the same runs as `cluster-lifetime` and `states`), else
-/// [`coarsened_run`].
-fn shape_run(r: f64) -> Params {
-    if r >= 0.9 {
-        lifetime_run(11025, r, 1.0)
-    } else {
-        coarsened_run(11025, r)
     }
 }
 
@@ -89,12 +82,12 @@ impl Figure for ClusterShape {
     fn points(&self, b: Budget) -> Vec<Point> {
         let mut v: Vec<Point> = RESTITUTIONS
             .iter()
-            .map(|&r| point(format!("N=11025,r={r}"), shape_run(r), b))
+            .map(|&r| point(format!("N=11025,r={r}"), lifetime_run(11025, r, 1.0), b))
             .collect();
         for t_c in TC_SCAN {
             let p = Params {
                 t_c,
-                ..shape_run(0.6)
+                ..lifetime_run(11025, 0.6, 1.0)
             };
             // half the runs: the scan asks whether t_c moves the clusters
             // at all, not their numbers to the last digit
@@ -102,6 +95,14 @@ impl Figure for ClusterShape {
             scan.runs = scan.runs.div_ceil(2);
             v.push(scan);
         }
+        // the coarsened state: half the runs too (each is ten times as long)
+        let mut late = point(
+            "N=11025,r=0.6,coarsened".to_string(),
+            coarsened_run(11025, 0.6),
+            b,
+        );
+        late.runs = late.runs.div_ceil(2);
+        v.push(late);
         v
     }
 
@@ -215,10 +216,11 @@ impl Figure for ClusterShape {
                     shapes_err.push(finite(ae));
                 }
             }
+            let window = format!("{}-{} s", from, prm.t_end);
             let name = if prm.t_c == 1e-5 {
-                format!("r = {}", prm.r)
+                format!("r = {}, {window}", prm.r)
             } else {
-                format!("r = {}, t_c = {:e} s", prm.r, prm.t_c)
+                format!("r = {}, t_c = {:e} s, {window}", prm.r, prm.t_c)
             };
             let color = COLORS[k % 6];
             let shape = MARKERS[k % MARKERS.len()];

@@ -20,21 +20,30 @@ pub struct Budget {
     pub cap_factor: f64,
     /// The same at N ≥ 10⁴.
     pub cap_factor_large: f64,
-    /// The least cap of the δ = 1 runs at N = 11025, which condense over
-    /// hundreds of seconds, s.
-    pub condensing_cap_s: f64,
+    /// The least cap of any steady-state run at N < 10⁴, s: a small gas is
+    /// cheap (0.02-0.2 s of wall time per simulated second at N = 1089),
+    /// and a run planned at 2 s may need a minute to show it is steady.
+    pub least_cap_s: f64,
+    /// The cap of the δ = 1 runs at N ≥ 10⁴, which condense over hundreds
+    /// of seconds, s (at least their planned length); `None`: they are not
+    /// extended at all (the default budget, where no such run became
+    /// steady within 150 s and the 14 runs to 150 s were 28 of its CPU
+    /// minutes): the points are then drawn and listed as not steady.
+    pub condensing_cap_s: Option<f64>,
 }
 
 impl Budget {
     /// The default: 8 runs per point at N = 1089 (each extending itself up
-    /// to 10 times its planned length), 2 at N = 11025 (up to 3 times).
+    /// to 10 times its planned length, and at least to 100 s), 2 at
+    /// N = 11025 (up to 3 times; the condensing δ = 1 runs not extended).
     pub const DEFAULT: Budget = Budget {
         small: 8,
         large: 2,
         smoke: false,
         cap_factor: 10.0,
         cap_factor_large: 3.0,
-        condensing_cap_s: 0.0,
+        least_cap_s: 100.0,
+        condensing_cap_s: None,
     };
     /// The paper's statistics: ~10³ runs per r at N = 1089, 2 × 10² at N = 11025.
     pub const FULL: Budget = Budget {
@@ -43,7 +52,8 @@ impl Budget {
         smoke: false,
         cap_factor: 10.0,
         cap_factor_large: 10.0,
-        condensing_cap_s: 500.0,
+        least_cap_s: 100.0,
+        condensing_cap_s: Some(500.0),
     };
 
     /// `--runs K`: K runs per point everywhere, each steady-state run
@@ -65,7 +75,8 @@ impl Budget {
         smoke: true,
         cap_factor: 2.0,
         cap_factor_large: 2.0,
-        condensing_cap_s: 0.0,
+        least_cap_s: 0.0,
+        condensing_cap_s: None,
     };
 }
 
@@ -148,22 +159,22 @@ pub struct FigurePlan {
 /// of transient and 20 of averaging (within 2 and 200 s), and extended
 /// until its window passes its stationarity test (settled, no drift, at
 /// least 50 integrated autocorrelation times: [`Params::t_max`]), at most
-/// to `b.cap_factor` (N < 10⁴) or `b.cap_factor_large` times that, and for
-/// the δ = 1 gas at N ≥ 10⁴ to at least `b.condensing_cap_s`.
+/// to `b.cap_factor` times that and at least to `b.least_cap_s` (N < 10⁴),
+/// or `b.cap_factor_large` times that (N ≥ 10⁴); the δ = 1 gas at N ≥ 10⁴
+/// to `b.condensing_cap_s`, or not at all.
 pub fn steady_run(mut p: Params, b: Budget) -> Params {
     let lambda = p.mean_field().relaxation_rate().unwrap_or(1.0);
     p.t_end = (25.0 / lambda).clamp(2.0, 200.0);
     p.transient = Some(5.0 / lambda);
     let large = p.n >= 10_000;
-    let mut cap = if large {
-        b.cap_factor_large
+    let cap = if p.delta >= 1.0 && large {
+        b.condensing_cap_s.unwrap_or(0.0)
+    } else if large {
+        b.cap_factor_large * p.t_end
     } else {
-        b.cap_factor
-    } * p.t_end;
-    if p.delta >= 1.0 && large {
-        cap = cap.max(b.condensing_cap_s);
-    }
-    p.t_max = Some(cap.max(p.t_end));
+        (b.cap_factor * p.t_end).max(b.least_cap_s)
+    };
+    p.t_max = (cap > p.t_end).then_some(cap);
     p
 }
 
@@ -256,6 +267,34 @@ pub fn units(figures: &[FigurePlan]) -> Vec<Unit> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn steady_runs_are_capped_as_each_budget_says() {
+        let gas = |n: usize, delta: f64, r: f64| Params {
+            delta,
+            r,
+            ..base(n)
+        };
+        // δ = 0, r = 0.3 relaxes fast: planned at the least 2 s
+        let quick = steady_run(gas(1089, 0.0, 0.3), Budget::DEFAULT);
+        assert_eq!(quick.t_end, 2.0);
+        assert_eq!(quick.t_max, Some(100.0), "the least cap at N = 1089");
+        let slow = steady_run(gas(1089, 1.0, 0.9), Budget::DEFAULT);
+        assert_eq!(slow.t_max, Some(10.0 * slow.t_end));
+        let large = steady_run(gas(11025, 0.0, 0.3), Budget::DEFAULT);
+        assert_eq!(large.t_max, Some(3.0 * large.t_end));
+        // the condensing gas: not extended by default, to 500 s with --runs
+        let condensing = gas(11025, 1.0, 0.95);
+        assert_eq!(steady_run(condensing.clone(), Budget::DEFAULT).t_max, None);
+        assert_eq!(
+            steady_run(condensing, Budget::uniform(8)).t_max,
+            Some(500.0)
+        );
+        assert_eq!(
+            steady_run(gas(11025, 0.0, 0.3), Budget::uniform(8)).t_max,
+            Some(10.0 * large.t_end)
+        );
+    }
 
     #[test]
     fn every_figure_has_a_plan_and_units_are_unique() {
