@@ -95,14 +95,18 @@ impl Figure for ClusterShape {
             scan.runs = scan.runs.div_ceil(2);
             v.push(scan);
         }
-        // the coarsened state: half the runs too (each is ten times as long)
-        let mut late = point(
-            "N=11025,r=0.6,coarsened".to_string(),
-            coarsened_run(11025, 0.6),
-            b,
-        );
-        late.runs = late.runs.div_ceil(2);
-        v.push(late);
+        // the coarsened state, where the budget follows condensing gases to
+        // their steady state: half the runs too (each is 3.5 times as long
+        // and collides ten times as often)
+        if b.condensing_cap_s.is_some() {
+            let mut late = point(
+                "N=11025,r=0.6,coarsened".to_string(),
+                coarsened_run(11025, 0.6),
+                b,
+            );
+            late.runs = late.runs.div_ceil(2);
+            v.push(late);
+        }
         v
     }
 

@@ -343,6 +343,12 @@ pub fn run_missing(
     );
     let done = AtomicUsize::new(0);
     let result: Result<(), EnsembleError> = todo.par_iter().try_for_each(|u| {
+        // another shard (a retried or twice-submitted job array task) may
+        // have written it since the list was made
+        if record_path(dir, u).exists() {
+            bar.inc(1);
+            return Ok(());
+        }
         let record = run_unit(u).map_err(|error| EnsembleError::Run {
             key: u.key.clone(),
             replica: u.replica,

@@ -25,10 +25,13 @@ pub struct Budget {
     /// and a run planned at 2 s may need a minute to show it is steady.
     pub least_cap_s: f64,
     /// The cap of the δ = 1 runs at N ≥ 10⁴, which condense over hundreds
-    /// of seconds, s (at least their planned length); `None`: they are not
-    /// extended at all (the default budget, where no such run became
-    /// steady within 150 s and the 14 runs to 150 s were 28 of its CPU
-    /// minutes): the points are then drawn and listed as not steady.
+    /// of seconds, s (at least their planned length); `None`: condensing
+    /// gases are not followed to their steady state (the default budget,
+    /// where no such run became steady within 150 s and the 14 runs to
+    /// 150 s were 28 of its CPU minutes): those runs are not extended, and
+    /// are drawn and listed as not steady where they fail their test, and
+    /// the coarsened r = 0.6 state of `cluster-shape` (350 s, a quarter of
+    /// an hour of CPU per run) is not run.
     pub condensing_cap_s: Option<f64>,
 }
 
@@ -161,20 +164,22 @@ pub struct FigurePlan {
 /// least 50 integrated autocorrelation times: [`Params::t_max`]), at most
 /// to `b.cap_factor` times that and at least to `b.least_cap_s` (N < 10⁴),
 /// or `b.cap_factor_large` times that (N ≥ 10⁴); the δ = 1 gas at N ≥ 10⁴
-/// to `b.condensing_cap_s`, or not at all.
+/// to `b.condensing_cap_s`, or not at all (its cap its planned length).
 pub fn steady_run(mut p: Params, b: Budget) -> Params {
     let lambda = p.mean_field().relaxation_rate().unwrap_or(1.0);
     p.t_end = (25.0 / lambda).clamp(2.0, 200.0);
     p.transient = Some(5.0 / lambda);
     let large = p.n >= 10_000;
     let cap = if p.delta >= 1.0 && large {
-        b.condensing_cap_s.unwrap_or(0.0)
+        b.condensing_cap_s.unwrap_or(p.t_end)
     } else if large {
         b.cap_factor_large * p.t_end
     } else {
         (b.cap_factor * p.t_end).max(b.least_cap_s)
     };
-    p.t_max = (cap > p.t_end).then_some(cap);
+    // a cap equal to the planned length: a steady-state run, tested and
+    // listed as not steady where it fails, but not extended
+    p.t_max = Some(cap.max(p.t_end));
     p
 }
 
@@ -285,7 +290,8 @@ mod tests {
         assert_eq!(large.t_max, Some(3.0 * large.t_end));
         // the condensing gas: not extended by default, to 500 s with --runs
         let condensing = gas(11025, 1.0, 0.95);
-        assert_eq!(steady_run(condensing.clone(), Budget::DEFAULT).t_max, None);
+        let quick_look = steady_run(condensing.clone(), Budget::DEFAULT);
+        assert_eq!(quick_look.t_max, Some(quick_look.t_end));
         assert_eq!(
             steady_run(condensing, Budget::uniform(8)).t_max,
             Some(500.0)
