@@ -25,9 +25,9 @@ pub struct FiguresArgs {
     /// Runs per point (default: 8 at N = 1089 and 2 at N = 11025, each steady-state run extending
     /// itself up to 10 times its planned length and at least to 100 s at N = 1089, up to 3 times at
     /// N = 11025, where the condensing δ = 1 runs are not extended and are listed as not steady,
-    /// and cluster-shape's coarsened r = 0.6 state is not run: about 30 minutes on 2 cores; with
+    /// and cluster-shape's coarsened states are not run: about 25 minutes on 2 cores; with
     /// K, K everywhere, each up to 10 times, the condensing δ = 1 runs at N = 11025 to 500 s and
-    /// the coarsened state with K/2 runs: --runs 8 takes hours on 2 cores); at most 10000
+    /// the coarsened states with K/2 runs: --runs 8 takes 3-8 hours on 2 cores); at most 10000
     #[arg(long, value_name = "K", conflicts_with = "full")]
     runs: Option<usize>,
     /// The paper's statistics: 1000 runs per point at N = 1089, 200 at N = 11025

@@ -4,12 +4,11 @@
 //! shape anisotropy from the gyration tensor, over the instants after the
 //! transient of several runs, and at r = 0.6 for three TC durations. The
 //! paper: at r = 0.6 the clusters are smaller and less symmetric "in the
-//! steady state". r = 0.97 condenses within 40 s and is measured over
-//! 40-100 s; r = 0.6 coarsens for about 200 s, so it is measured twice:
-//! while its clusters form (40-100 s, with the TC scan) and once its
-//! crystalline fraction has stopped growing (200-350 s). The stationarity
-//! test of the crystalline fraction over each point's instants says
-//! whether the state measured was steady.
+//! steady state". Both gases are measured twice: while the clusters form
+//! (40-100 s, with the TC scan at r = 0.6) and once coarsened (200-350 s:
+//! r = 0.97 condenses within about 60 s, r = 0.6 coarsens for about
+//! 200 s). The stationarity test of the crystalline fraction over each
+//! point's instants says whether the state measured was steady.
 
 use std::fmt::Write as _;
 
@@ -29,11 +28,12 @@ pub const RESTITUTIONS: [f64; 2] = [0.97, 0.6];
 /// model, which makes collisions in dense clusters elastic, shapes them.
 pub const TC_SCAN: [f64; 2] = [1e-6, 1e-4];
 
-/// The r = 0.6 gas once coarsened: 350 s, clusters after 200 s (its
-/// crystalline fraction stops growing after about 180 s; 350 s of
-/// N = 11025 at r = 0.6 are about 10⁹ collisions, 10-15 minutes on one
-/// core, the clustered gas colliding fifty times more often than the
-/// homogeneous one).
+/// A gas of restitution `r` once coarsened: 350 s, clusters after 200 s
+/// (at r = 0.6 the crystalline fraction stops growing after about 180 s,
+/// at r = 0.97 after about 60 s; 350 s of N = 11025 at r = 0.6 are about
+/// 10⁹ collisions, a quarter of an hour on one core, the clustered gas
+/// colliding fifty times more often than the homogeneous one; at r = 0.97
+/// about 2 minutes).
 pub fn coarsened_run(n: usize, r: f64) -> Params {
     Params {
         t_end: 350.0,
@@ -99,13 +99,15 @@ impl Figure for ClusterShape {
         // their steady state: half the runs too (each is 3.5 times as long
         // and collides ten times as often)
         if b.condensing_cap_s.is_some() {
-            let mut late = point(
-                "N=11025,r=0.6,coarsened".to_string(),
-                coarsened_run(11025, 0.6),
-                b,
-            );
-            late.runs = late.runs.div_ceil(2);
-            v.push(late);
+            for r in RESTITUTIONS {
+                let mut late = point(
+                    format!("N=11025,r={r},coarsened"),
+                    coarsened_run(11025, r),
+                    b,
+                );
+                late.runs = late.runs.div_ceil(2);
+                v.push(late);
+            }
         }
         v
     }

@@ -30,8 +30,8 @@ pub struct Budget {
     /// where no such run became steady within 150 s and the 14 runs to
     /// 150 s were 28 of its CPU minutes): those runs are not extended, and
     /// are drawn and listed as not steady where they fail their test, and
-    /// the coarsened r = 0.6 state of `cluster-shape` (350 s, a quarter of
-    /// an hour of CPU per run) is not run.
+    /// the coarsened states of `cluster-shape` (350 s, up to a quarter of
+    /// an hour of CPU per run) are not run.
     pub condensing_cap_s: Option<f64>,
 }
 
