@@ -18,7 +18,7 @@ use super::cluster_lifetime::lifetime_run;
 use super::distribution::mean_err;
 use super::ensemble::{RunRecord, steady_after, timelines};
 use super::plan::{Budget, Point, point};
-use super::plot::{COLORS, Chart, MARKERS, Panel, Series, finite};
+use super::plot::{COLORS, Chart, Fill, MARKERS, Panel, Series, finite, grade_legend};
 use super::{Figure, Reduced};
 use crate::physics::Params;
 
@@ -63,6 +63,13 @@ fn class_middle(k: usize) -> f64 {
 
 /// Cluster sizes and shapes.
 pub struct ClusterShape;
+
+/// `series` with the legend entries of the marker grades they use.
+fn with_grades(mut series: Vec<Series>) -> Vec<Series> {
+    let grades = grade_legend(&series);
+    series.extend(grades);
+    series
+}
 
 /// One run's averages over its cluster samples.
 struct RunClusters {
@@ -230,8 +237,21 @@ impl Figure for ClusterShape {
             };
             let color = COLORS[k % 6];
             let shape = MARKERS[k % MARKERS.len()];
-            counts_series.push(Series::data(name.clone(), counts, counts_err, color).shape(shape));
-            shape_series.push(Series::data(name, shapes, shapes_err, color).shape(shape));
+            // the marker says whether the state was steady: filled when the
+            // crystalline fraction of every run passed its test, half-filled
+            // when some did, open when none did (the clusters still forming)
+            let grade = Fill::grade(steady, tl.len());
+            let (nc, ns) = (counts.len(), shapes.len());
+            counts_series.push(
+                Series::data(name.clone(), counts, counts_err, color)
+                    .shape(shape)
+                    .graded(vec![grade; nc]),
+            );
+            shape_series.push(
+                Series::data(name, shapes, shapes_err, color)
+                    .shape(shape)
+                    .graded(vec![grade; ns]),
+            );
         }
         let chart = |title, y_label, log_y| Chart {
             title,
@@ -254,7 +274,7 @@ impl Figure for ClusterShape {
                         "clusters in the class per instant",
                         true,
                     ),
-                    series: counts_series,
+                    series: with_grades(counts_series),
                 },
                 Panel {
                     chart: chart(
@@ -262,7 +282,7 @@ impl Figure for ClusterShape {
                         "anisotropy (λ1 - λ2)/(λ1 + λ2)",
                         false,
                     ),
-                    series: shape_series,
+                    series: with_grades(shape_series),
                 },
             ],
         })

@@ -431,15 +431,18 @@ fn axes<'a, DB: DrawingBackend>(
     frame: &Frame<'_>,
     grid: bool,
 ) -> Result<Cartesian<'a, DB>, String> {
+    let xf = Ticks::new(frame.x, frame.chart.log_x);
+    let yf = Ticks::new(frame.y, frame.chart.log_y);
+    // m×10ⁿ tick labels are wider than plain numbers: room for them and
+    // the axis description beside them
+    let y_area = if yf.scientific { 104 } else { 76 };
     let mut c = ChartBuilder::on(area)
         .caption(frame.chart.title, ("sans-serif", 24))
         .margin(16)
         .x_label_area_size(48)
-        .y_label_area_size(76)
+        .y_label_area_size(y_area)
         .build_cartesian_2d(frame.x.0..frame.x.1, frame.y.0..frame.y.1)
         .map_err(|e| e.to_string())?;
-    let xf = Ticks::new(frame.x, frame.chart.log_x);
-    let yf = Ticks::new(frame.y, frame.chart.log_y);
     let x_label = |v: &f64| xf.label(*v);
     let y_label = |v: &f64| yf.label(*v);
     let mut mesh = c.configure_mesh();
