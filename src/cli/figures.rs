@@ -194,14 +194,16 @@ fn unsteady_points(plans: &[FigurePlan], by_key: &HashMap<String, Vec<RunRecord>
             let records: Vec<&RunRecord> = by_key.get(&key).into_iter().flatten().collect();
             let st = Steadiness::of(&records);
             if !st.all_steady() {
+                let cap = p.params.t_max.unwrap_or(f64::NAN);
+                // a cap at the planned length: the budget does not extend it
+                let how = if cap <= p.params.t_end {
+                    format!("not extended past its planned {cap:.0} s in this budget")
+                } else {
+                    format!("{} capped at {cap:.0} s", st.capped_runs)
+                };
                 lines.push(format!(
-                    "  {} {}: {} of {} runs steady, {} capped at {:.0} s\n",
-                    f.name,
-                    p.label,
-                    st.stationary_runs,
-                    st.runs,
-                    st.capped_runs,
-                    p.params.t_max.unwrap_or(f64::NAN)
+                    "  {} {}: {} of {} runs steady, {how}\n",
+                    f.name, p.label, st.stationary_runs, st.runs,
                 ));
             }
         }
@@ -217,5 +219,43 @@ fn unsteady_points(plans: &[FigurePlan], by_key: &HashMap<String, Vec<RunRecord>
             lines.len(),
             lines.concat()
         )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unsteady_points_say_whether_they_were_capped_or_not_extended() {
+        // fig2 in the default budget: the condensing δ = 1 points at
+        // N = 11025 are not extended, the others may be
+        let plans = vec![plan::figure("fig2", Budget::DEFAULT).unwrap()];
+        let mut by_key: HashMap<String, Vec<RunRecord>> = HashMap::new();
+        for p in &plans[0].points {
+            let failing = p.label == "N=11025,delta=1,r=0.9" || p.label == "N=1089,delta=0,r=0.9";
+            let record = RunRecord {
+                key: p.key(),
+                stationary: Some(!failing),
+                capped: failing,
+                ..RunRecord::default()
+            };
+            by_key.insert(p.key(), vec![record; p.runs]);
+        }
+        let text = unsteady_points(&plans, &by_key);
+        assert!(
+            text.starts_with("2 of the 70 steady-state points"),
+            "{text}"
+        );
+        assert!(
+            text.contains(
+                "N=11025,delta=1,r=0.9: 0 of 2 runs steady, not extended past its planned 50 s"
+            ),
+            "{text}"
+        );
+        assert!(
+            text.contains("N=1089,delta=0,r=0.9: 0 of 8 runs steady, 8 capped at 100 s"),
+            "{text}"
+        );
     }
 }

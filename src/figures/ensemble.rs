@@ -18,7 +18,7 @@ use crate::experiment::runaway::{Ending, run_runaway};
 use crate::experiment::timeline::{Timeline, TimelineRecord};
 
 /// What one run contributes to the figures.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct RunRecord {
     /// The point's key.
     pub key: String,
