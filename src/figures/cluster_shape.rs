@@ -18,7 +18,7 @@ use super::cluster_lifetime::lifetime_run;
 use super::distribution::mean_err;
 use super::ensemble::{RunRecord, steady_after, timelines};
 use super::plan::{Budget, Point, point};
-use super::plot::{COLORS, Chart, Fill, MARKERS, Panel, Series, finite, grade_legend};
+use super::plot::{COLORS, Chart, Fill, MARKERS, Panel, Series, add_grade_legend, finite};
 use super::{Figure, Reduced};
 use crate::physics::Params;
 
@@ -63,13 +63,6 @@ fn class_middle(k: usize) -> f64 {
 
 /// Cluster sizes and shapes.
 pub struct ClusterShape;
-
-/// `series` with the legend entries of the marker grades they use.
-fn with_grades(mut series: Vec<Series>) -> Vec<Series> {
-    let grades = grade_legend(&series);
-    series.extend(grades);
-    series
-}
 
 /// One run's averages over its cluster samples.
 struct RunClusters {
@@ -253,6 +246,8 @@ impl Figure for ClusterShape {
                     .graded(vec![grade; ns]),
             );
         }
+        add_grade_legend(&mut counts_series);
+        add_grade_legend(&mut shape_series);
         let chart = |title, y_label, log_y| Chart {
             title,
             x_label: "cluster size (disks), classes 10-20-50-100-200-500-1000-2000-5000-",
@@ -274,7 +269,7 @@ impl Figure for ClusterShape {
                         "clusters in the class per instant",
                         true,
                     ),
-                    series: with_grades(counts_series),
+                    series: counts_series,
                 },
                 Panel {
                     chart: chart(
@@ -282,7 +277,7 @@ impl Figure for ClusterShape {
                         "anisotropy (λ1 - λ2)/(λ1 + λ2)",
                         false,
                     ),
-                    series: with_grades(shape_series),
+                    series: shape_series,
                 },
             ],
         })

@@ -12,7 +12,7 @@ use serde_json::json;
 use super::distribution::mean_err;
 use super::ensemble::{RunRecord, Steadiness};
 use super::plan::{Budget, Point, base, point, steady_run};
-use super::plot::{COLORS, Chart, Fill, MARKERS, Panel, Series, grade_legend};
+use super::plot::{COLORS, Chart, Fill, MARKERS, Panel, Series, add_grade_legend};
 use super::{Curves, Figure, Reduced};
 use crate::physics::Params;
 
@@ -170,8 +170,7 @@ impl Figure for Fig2 {
                     Vec::new(),
                     COLORS[6],
                 ));
-                let grades = grade_legend(&series);
-                series.extend(grades);
+                add_grade_legend(&mut series);
                 panels.push(Panel {
                     chart: Chart {
                         title: title(*n, negative),

@@ -12,7 +12,7 @@ use super::alpha_method::DECLARED;
 use super::distribution::{BINS, BOOTSTRAP, RANGE, alpha, paper_style};
 use super::ensemble::{RunRecord, Steadiness};
 use super::plan::{Budget, Point, base, point, steady_run};
-use super::plot::{COLORS, Chart, Fill, Marker, Panel, Series, grade_legend};
+use super::plot::{COLORS, Chart, Fill, Marker, Panel, Series, add_grade_legend};
 use super::{Curves, Figure, Reduced};
 use crate::analysis::fit::at_search_bound;
 use crate::physics::Params;
@@ -165,8 +165,7 @@ pub(super) fn alpha_curves(
                 .graded(pts.iter().map(|p| p.3).collect()),
         );
     }
-    let grades = grade_legend(&series);
-    series.extend(grades);
+    add_grade_legend(&mut series);
     for (n, xs) in &at_bound.0 {
         let xs: Vec<String> = xs.iter().map(|x| x.to_string()).collect();
         series.push(Series::note(format!(

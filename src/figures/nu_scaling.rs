@@ -9,7 +9,7 @@ use serde_json::json;
 use super::distribution::mean_err;
 use super::ensemble::{RunRecord, Steadiness};
 use super::plan::{Budget, Point, base, point, steady_run};
-use super::plot::{COLORS, Chart, Fill, MARKERS, Marker, Panel, Series, Stroke, grade_legend};
+use super::plot::{COLORS, Chart, Fill, MARKERS, Marker, Panel, Series, Stroke, add_grade_legend};
 use super::{Curves, Figure, Reduced};
 use crate::analysis::fit::weighted_line;
 use crate::physics::{Params, theory};
@@ -138,8 +138,7 @@ impl Figure for NuScaling {
             vec![(nus.0, 1.0), (nus.1, 1.0)],
             COLORS[6],
         ));
-        let grades = grade_legend(&ratios);
-        ratios.extend(grades);
+        add_grade_legend(&mut ratios);
         let mut fitted = Vec::new();
         let mut expected = Vec::new();
         for e in &exponents {

@@ -229,9 +229,9 @@ pub const COLORS: [RGBColor; 7] = [
 /// The colours of the grid lines (nothing else is drawn in them).
 pub const GRID: [RGBColor; 2] = [RGBColor(214, 214, 214), RGBColor(236, 236, 236)];
 
-/// The legend entries that explain the fill grades present in `series`
-/// (black circles), to append to a chart's series.
-pub fn grade_legend(series: &[Series]) -> Vec<Series> {
+/// Appends to `series` the legend entries that explain the fill grades
+/// present in it (black circles).
+pub fn add_grade_legend(series: &mut Vec<Series>) {
     let present = |f: Fill| {
         series.iter().any(|s| {
             s.marker.is_some()
@@ -242,21 +242,20 @@ pub fn grade_legend(series: &[Series]) -> Vec<Series> {
                 }
         })
     };
-    let mut out = Vec::new();
     // only worth explaining when some point is not filled
     if !present(Fill::Half) && !present(Fill::Open) {
-        return out;
+        return;
     }
-    for (fill, text) in [
+    let entries: Vec<Series> = [
         (Fill::Full, "filled: all runs steady"),
         (Fill::Half, "half-filled: some runs steady (no value)"),
         (Fill::Open, "open: no runs steady (no value)"),
-    ] {
-        if present(fill) {
-            out.push(Series::markers(text, Vec::new(), COLORS[6]).filled(fill));
-        }
-    }
-    out
+    ]
+    .into_iter()
+    .filter(|&(fill, _)| present(fill))
+    .map(|(fill, text)| Series::markers(text, Vec::new(), COLORS[6]).filled(fill))
+    .collect();
+    series.extend(entries);
 }
 
 /// A chart's frame.

@@ -14,7 +14,7 @@ use super::ensemble::{RunRecord, Steadiness};
 use super::fig2::t_ratios;
 use super::output::number;
 use super::plan::{Budget, Point, base, point, steady_run};
-use super::plot::{COLORS, Fill, MARKERS, Panel, Series, grade_legend};
+use super::plot::{COLORS, Fill, MARKERS, Panel, Series, add_grade_legend};
 use super::states::singular_driving;
 use super::{Curves, Figure, Reduced};
 use crate::analysis::fit::at_search_bound;
@@ -136,8 +136,7 @@ impl Figure for VFloor {
                     .graded(pts.iter().map(|p| p.3).collect())
                 })
                 .collect();
-            let grades = grade_legend(&out);
-            out.extend(grades);
+            add_grade_legend(&mut out);
             out
         };
         let panel = |title, y_label, log_y, series| {
