@@ -64,6 +64,20 @@ fn synthetic(alpha_true: f64, b: f64, samples: usize, seed: u64, lim: f64) -> Ru
     }
 }
 
+/// Six runs of point `p` whose histograms are drawn from α (B = 2, 40 000
+/// samples over ±12 m/s, seeds from `seed`); run k passed its stationarity
+/// test where `steady(k)`, else it reached its cap.
+fn drawn(p: &Point, alpha_true: f64, seed: u64, steady: impl Fn(u64) -> bool) -> Vec<RunRecord> {
+    (0..6)
+        .map(|k| RunRecord {
+            key: p.key(),
+            stationary: Some(steady(k)),
+            capped: !steady(k),
+            ..synthetic(alpha_true, 2.0, 40_000, seed + k, 12.0)
+        })
+        .collect()
+}
+
 /// What `figure` makes of the records of each point (one slice per point).
 fn reduce_records(figure: &dyn Figure, per_point: &[(&Point, &[RunRecord])]) -> Reduced {
     let runs: Vec<(&Point, Vec<&RunRecord>)> = per_point
@@ -515,21 +529,8 @@ fn fig3_gives_alpha_where_every_run_is_steady_and_keeps_the_others_apart() {
     let figure = granular_gas::figures::find("fig3").unwrap();
     let points = figure.points(Budget::uniform(6));
     // a point of steady runs drawn from α = 1.3, and one with a capped run
-    let steady: Vec<RunRecord> = (0..6)
-        .map(|k| RunRecord {
-            key: points[0].key(),
-            stationary: Some(true),
-            ..synthetic(1.3, 2.0, 40_000, 200 + k, 12.0)
-        })
-        .collect();
-    let mixed: Vec<RunRecord> = (0..6)
-        .map(|k| RunRecord {
-            key: points[1].key(),
-            stationary: Some(k != 0),
-            capped: k == 0,
-            ..synthetic(1.3, 2.0, 40_000, 300 + k, 12.0)
-        })
-        .collect();
+    let steady = drawn(&points[0], 1.3, 200, |_| true);
+    let mixed = drawn(&points[1], 1.3, 300, |k| k != 0);
     let reduced = reduce_records(figure, &[(&points[0], &steady), (&points[1], &mixed)]);
     let t = Table::parse(&reduced.csv);
     let a = t.number(0, "alpha");
@@ -724,13 +725,7 @@ fn fig3_inset_fits_alpha_and_the_unit_free_amplitude_of_a_known_distribution() {
     // give 0.46 at α = 1.05)
     let figure = granular_gas::figures::find("fig3-inset").unwrap();
     let points = figure.points(Budget::uniform(6));
-    let records: Vec<RunRecord> = (0..6)
-        .map(|k| RunRecord {
-            key: points[0].key(),
-            stationary: Some(true),
-            ..synthetic(1.3, 2.0, 40_000, 600 + k, 12.0)
-        })
-        .collect();
+    let records = drawn(&points[0], 1.3, 600, |_| true);
     let reduced = reduce_records(figure, &[(&points[0], &records)]);
     let fit = &reduced.json["alpha"];
     let (a, e) = (
@@ -758,19 +753,10 @@ fn fig3_inset_fits_alpha_and_the_unit_free_amplitude_of_a_known_distribution() {
 fn alpha_r02_gives_each_deltas_alpha_where_its_runs_are_steady() {
     let figure = granular_gas::figures::find("alpha-r02").unwrap();
     let points = figure.points(Budget::uniform(6));
-    let drawn = |p: &Point, alpha_true: f64, seed: u64, steady: bool| -> Vec<RunRecord> {
-        (0..6)
-            .map(|k| RunRecord {
-                key: p.key(),
-                stationary: Some(steady || k != 0),
-                ..synthetic(alpha_true, 2.0, 40_000, seed + k, 12.0)
-            })
-            .collect()
-    };
     let records = [
-        drawn(&points[0], 1.8, 700, true),
-        drawn(&points[1], 1.1, 710, true),
-        drawn(&points[2], 1.5, 720, false),
+        drawn(&points[0], 1.8, 700, |_| true),
+        drawn(&points[1], 1.1, 710, |_| true),
+        drawn(&points[2], 1.5, 720, |k| k != 0),
     ];
     let reduced = reduce_each(figure, &points[..3], &records);
     let t = Table::parse(&reduced.csv);
@@ -839,17 +825,10 @@ fn alpha_window_fits_each_window_of_the_timelines() {
 fn alpha_range_finds_the_same_alpha_over_every_range_of_a_pure_stretched_exponential() {
     let figure = granular_gas::figures::find("alpha-range").unwrap();
     let points = figure.points(Budget::uniform(6));
-    let records: Vec<Vec<RunRecord>> = (0..2)
-        .map(|j| {
-            (0..6)
-                .map(|k| RunRecord {
-                    key: points[j].key(),
-                    stationary: Some(j == 0 || k != 0),
-                    ..synthetic(1.3, 2.0, 40_000, 900 + 10 * j as u64 + k, 12.0)
-                })
-                .collect()
-        })
-        .collect();
+    let records = [
+        drawn(&points[0], 1.3, 900, |_| true),
+        drawn(&points[1], 1.3, 910, |k| k != 0),
+    ];
     let reduced = reduce_each(figure, &points[..2], &records);
     let t = Table::parse(&reduced.csv);
     let mut rows = 0;
