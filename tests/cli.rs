@@ -381,3 +381,26 @@ fn figures_refuses_more_runs_than_its_plan_can_hold_before_making_anything() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn figures_refuses_a_condensing_cap_outside_its_range_before_making_anything() {
+    let dir = scratch("figures-condensing-cap");
+    let out = dir.join("figs");
+    for s in ["0", "-5", "NaN", "inf", "1e6"] {
+        let o = granular_gas(&[
+            "figures",
+            "--condensing-cap",
+            s,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "--condensing-cap {s}: {err}");
+        assert!(
+            err.contains("(--condensing-cap) = ") && err.contains("[1, 100000] s"),
+            "{err}"
+        );
+        assert!(!out.exists(), "--condensing-cap {s} made {}", out.display());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -33,6 +33,17 @@ pub struct FiguresArgs {
     /// The paper's statistics: 1000 runs per point at N = 1089, 200 at N = 11025
     #[arg(long)]
     full: bool,
+    /// Follow the condensing δ = 1 gases at N = 11025 until their test passes or S seconds
+    /// (default: not extended in the default budget, 500 s with --runs or --full); with it,
+    /// cluster-shape also measures the coarsened states. Each such run may take up to about
+    /// 1.4 s of CPU per simulated second
+    #[arg(
+        long,
+        value_name = "S",
+        conflicts_with = "smoke",
+        allow_negative_numbers = true
+    )]
+    condensing_cap: Option<f64>,
     /// Run only shard I of N (runs whose index is I modulo N), for cluster job arrays;
     /// default from SLURM_ARRAY_TASK_ID / SLURM_ARRAY_TASK_COUNT when set
     #[arg(long, value_name = "I/N")]
@@ -108,6 +119,10 @@ impl From<EnsembleError> for Failure {
 /// whole set.
 pub const MAX_RUNS_PER_POINT: usize = 10_000;
 
+/// Longest cap `--condensing-cap` takes, s: a condensing gas of 11025
+/// disks costs up to about 1.4 s of CPU per simulated second.
+pub const MAX_CONDENSING_CAP_S: f64 = 1e5;
+
 pub fn figures(a: &FiguresArgs) -> Result<(), Failure> {
     let budget = match (a.full, a.runs) {
         _ if a.smoke => Budget::SMOKE,
@@ -121,6 +136,20 @@ pub fn figures(a: &FiguresArgs) -> Result<(), Failure> {
         }
         (false, Some(k)) => Budget::uniform(k),
         (false, None) => Budget::DEFAULT,
+    };
+    let budget = match a.condensing_cap {
+        None => budget,
+        Some(s) if (1.0..=MAX_CONDENSING_CAP_S).contains(&s) => Budget {
+            condensing_cap_s: Some(s),
+            ..budget
+        },
+        Some(s) => {
+            return Err(Failure::Input(format!(
+                "the condensing runs' cap (--condensing-cap) = {s} s is outside the allowed range \
+                 [1, {MAX_CONDENSING_CAP_S}] s (a cap below a run's planned 50 s leaves it at 50 s; \
+                 10^5 s is about a day of CPU per run)"
+            )));
+        }
     };
     let names: Vec<&str> = match &a.only {
         Some(n) => {
