@@ -25,7 +25,13 @@ shot() {
 import json, sys
 out = sys.argv[1]
 r = json.load(open(out + ".json.part"))
-sides = ", ".join(f"{s['side']} t = {s['time']:.1f} s" for s in r["sides"])
+def side(s):
+    text = f"{s['side']} t = {s['time']:.1f} s"
+    if s.get("alpha") is not None:
+        a, b = s["distribution_window_s"]
+        text += f" (alpha = {s['alpha']:.2f} over t = {a:.1f}-{b:.1f} s)"
+    return text
+sides = ", ".join(side(s) for s in r["sides"])
 print(f"{out}: {sides}, {r['wall_s']:.0f} s wall, {r['fps']:.0f} frames/s")
 PY
     rm -f "$out.json.part"

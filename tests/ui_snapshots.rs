@@ -90,7 +90,7 @@ fn the_control_panel_in_each_colour_mode() {
 
 #[test]
 fn the_plots_of_one_gas() {
-    let s = snapshot_of(fig3(), 300);
+    let s = snapshot_of(fig3(), 3000);
     let c = Controls::new(fig3(), Some("fig3".into()));
     let mut h = harness((380.0, 760.0), c, move |ui, c| c.plots(ui, &[Some(&s)]));
     h.run();
@@ -100,8 +100,8 @@ fn the_plots_of_one_gas() {
 
 #[test]
 fn the_compare_view_panel_and_plots() {
-    let left = snapshot_of(fig3(), 300);
-    let right = snapshot_of(contrast(&fig3()), 300);
+    let left = snapshot_of(fig3(), 3000);
+    let right = snapshot_of(contrast(&fig3()), 3000);
     let mut c = Controls::new(fig3(), Some("fig3".into()));
     c.open_second(SideControls::new(contrast(&fig3()), None));
     let mut h = harness((340.0 + 380.0, 760.0), c, move |ui, c| {

@@ -266,7 +266,7 @@ impl Controls {
         });
 
         ui.label(RichText::new("Velocity distribution f(v_x)").strong())
-            .on_hover_text("Histogram of v_x over its rms since the last change, log scale; the Gaussian of the same width and the fit f0 exp(-B |v|^α)");
+            .on_hover_text("Histogram of v_x over its rms in the steady-state window since the last change, measured as `run` measures it: every disk at each sample instant after the transient (and after the transient its stationarity test finds), log scale; the Gaussian of the same width and the declared fit f0 exp(-B |v|^α), the α `run --json` reports for the same gas, sample interval and end");
         let mut fits = Vec::new();
         let mut f_key: Vec<(&str, Color32, String)> = if compare {
             (0..snaps.len())
@@ -313,7 +313,18 @@ impl Controls {
                     .collect();
                 plot.line(Line::new("Gaussian", gauss).color(Color32::from_rgb(120, 120, 120)));
                 for (k, s) in snaps.iter().enumerate() {
+                    let side = if compare {
+                        format!("{}: ", SIDE_NAMES[k])
+                    } else {
+                        String::new()
+                    };
                     let Some(d) = s.and_then(|s| s.distribution.as_ref()) else {
+                        if let Some(s) = s {
+                            fits.push(format!(
+                                "{side}the steady-state window opens at t = {:.1} s (the run's transient after the last change)",
+                                s.window_opens_at
+                            ));
+                        }
                         continue;
                     };
                     let data: PlotPoints = d
@@ -321,7 +332,7 @@ impl Controls {
                         .iter()
                         .zip(&d.density)
                         .zip(&d.counts)
-                        .filter(|&((_, &f), &c)| c > 0 && f > 0.0)
+                        .filter(|&((_, &f), &c)| c > 0.0 && f > 0.0)
                         .map(|((&v, &f), _)| [v, f.log10()])
                         .collect();
                     let (points, fit_color) = if compare {
@@ -356,13 +367,15 @@ impl Controls {
                         plot.line(Line::new(legend_name, fit_points).color(fit_color));
                     }
                     fits.push(format!(
-                        "{}{fit_label} from {} samples",
-                        if compare {
-                            format!("{}: ", SIDE_NAMES[k])
+                        "{side}{fit_label} ({} v_x, t = {:.1}–{:.1} s{})",
+                        d.samples,
+                        d.window[0],
+                        d.window[1],
+                        if d.per_instant {
+                            ", each instant over its rms"
                         } else {
-                            String::new()
-                        },
-                        d.samples
+                            ""
+                        }
                     ));
                 }
             });

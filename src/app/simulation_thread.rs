@@ -11,11 +11,12 @@ use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
 use super::mailbox::Mailbox;
-use crate::analysis::alpha_method::DECLARED;
+use crate::analysis::alpha_method::{DECLARED, LAYOUT_BIN, layout_centers};
 use crate::analysis::fit::StretchedExponential;
-use crate::analysis::histogram::Histogram;
-use crate::analysis::stationarity::{Stationarity, stationarity};
+use crate::analysis::stationarity::Stationarity;
 use crate::analysis::structure::{HexaticOrder, crystalline_fraction};
+use crate::experiment::live_window::LiveWindow;
+use crate::experiment::report::layout_counts;
 use crate::experiment::run::{equilibrate_and_switch_on, initial_simulation, resolved};
 use crate::physics::live::LiveField;
 use crate::physics::settings::Settings;
@@ -45,6 +46,10 @@ pub enum SimCommand {
     /// with every snapshot; it costs one pass of the local hexatic order
     /// over the disks, so it is on only while the window shows it.
     SetClusterMeasure(bool),
+    /// Pause on reaching this simulated time, s, with the velocity
+    /// distribution remade there (a scripted picture's `--until`: what it
+    /// shows is the state at that instant, whatever the wall clock did).
+    StopAt(f64),
     /// End the thread.
     Quit,
 }
@@ -60,18 +65,26 @@ pub enum Status {
     Failed(String),
 }
 
-/// The distribution of `v_x / sqrt(<v_x²>)`, accumulated since the last
-/// parameter change, with its stretched-exponential fit.
+/// The distribution of `v_x / sqrt(<v_x²>)` over the steady-state window
+/// since the last parameter change, as a run measures it
+/// ([`LiveWindow`]), with its stretched-exponential fit.
 #[derive(Clone, Debug, PartialEq)]
 pub struct VelocityDistribution {
-    /// Bin centres (dimensionless).
+    /// Bin centres (dimensionless: v_x over its rms).
     pub centers: Vec<f64>,
     /// Normalised density.
     pub density: Vec<f64>,
-    /// Counts.
-    pub counts: Vec<u64>,
-    /// Samples in it.
+    /// Counts per bin (a bin of the run's histogram shared among the bins
+    /// it overlaps).
+    pub counts: Vec<f64>,
+    /// Velocities in it (disks times sample instants).
     pub samples: u64,
+    /// The window it covers: after the transient its stationarity test
+    /// found, to the last sample, s.
+    pub window: [f64; 2],
+    /// Whether each instant's `v_x` is over that instant's own rms (a gas
+    /// without a steady state, cooling) rather than over the window's.
+    pub per_instant: bool,
     /// Fit of ln f by the declared method (`analysis::alpha_method`).
     pub fit: Option<StretchedExponential>,
 }
@@ -109,10 +122,13 @@ pub struct Snapshot {
     /// `(t, T)` at the last parameter change: the start of the mean-field
     /// solution the window draws.
     pub change: [f64; 2],
-    /// The stationarity test ([`stationarity`]) of T since the last change,
-    /// after 5 mean-field relaxation times; `None` before (or without a
-    /// steady state).
+    /// The stationarity test of the interval temperatures of the
+    /// steady-state window since the last change (the run's, [`LiveWindow`]);
+    /// `None` before it has enough samples (or without a steady state).
     pub steady: Option<Stationarity>,
+    /// When the steady-state window since the last change opens: the run's
+    /// transient after it, s.
+    pub window_opens_at: f64,
     /// The velocity distribution since the last change.
     pub distribution: Option<VelocityDistribution>,
     /// Running, paused or failed.
@@ -150,10 +166,6 @@ impl EngineSettings {
 
 /// Most points of the temperature history kept (older ones thinned).
 pub const HISTORY: usize = 4000;
-/// Bins of the velocity distribution over ±[`DISTRIBUTION_RANGE`].
-pub const DISTRIBUTION_BINS: usize = 160;
-/// Half-width of the distribution, in units of the rms velocity component.
-pub const DISTRIBUTION_RANGE: f64 = 8.0;
 
 /// A time series of at most [`HISTORY`] points: when full, every other
 /// point is dropped and points are kept at half the rate from then on.
@@ -200,8 +212,11 @@ pub struct Worker {
     crystalline: Option<f64>,
     hexatic: HexaticOrder,
     change: [f64; 2],
-    histogram: Histogram,
-    samples: u64,
+    /// The steady-state window since the last change, sampled at the
+    /// run's instants.
+    window: LiveWindow<Simulation>,
+    /// Its stationarity test, and the samples it was made with.
+    verdict: (usize, Option<Stationarity>),
     rate_clock: (Instant, u64, f64),
     /// Tallies at switch-on (the counters shown start there).
     on: crate::physics::Tallies,
@@ -214,14 +229,13 @@ pub struct Worker {
     /// Simulated time not to run past (the slowest other side of the
     /// compare view plus one slice), s.
     limit: f64,
+    /// Simulated time to pause at ([`SimCommand::StopAt`]), s.
+    stop_at: f64,
     /// Snapshots made so far (large gases measure their clusters with
     /// every k-th).
     snapshots_taken: u64,
 }
 
-/// Most disks whose velocities one slice adds to the distribution (a
-/// larger gas contributes every k-th disk).
-pub const DISTRIBUTION_DISKS: usize = 65_536;
 /// Most disks whose crystalline fraction is measured with every snapshot;
 /// a larger gas is measured with every k-th snapshot only (k = N over this,
 /// rounded up), so that the measure stays a small part of the thread's time.
@@ -234,7 +248,7 @@ impl Worker {
     /// A worker for `params`; the gas is built on the first [`Worker::reset`].
     pub fn new(params: Params) -> Self {
         Worker {
-            params,
+            params: params.clone(),
             sim: None,
             status: Status::Paused,
             paused: false,
@@ -246,8 +260,8 @@ impl Worker {
             crystalline: None,
             hexatic: HexaticOrder::default(),
             change: [0.0, 0.0],
-            histogram: Histogram::new(-DISTRIBUTION_RANGE, DISTRIBUTION_RANGE, DISTRIBUTION_BINS),
-            samples: 0,
+            window: LiveWindow::new(&resolved(&params), 0.0),
+            verdict: (0, None),
             rate_clock: (Instant::now(), 0, 0.0),
             on: crate::physics::Tallies::default(),
             collisions_per_s: 0.0,
@@ -255,6 +269,7 @@ impl Worker {
             refusal: None,
             distribution: None,
             limit: f64::INFINITY,
+            stop_at: f64::INFINITY,
             snapshots_taken: 0,
         }
     }
@@ -296,10 +311,10 @@ impl Worker {
                 self.history.clear();
                 self.clusters.clear();
                 self.crystalline = None;
+                self.change = [0.0, sim.temperature()];
                 self.reset_distribution();
                 self.on = sim.tallies();
                 self.rate_clock = (Instant::now(), self.on.counts.collisions, 0.0);
-                self.change = [0.0, sim.temperature()];
                 self.sim = Some(sim);
                 self.status = if self.paused {
                     Status::Paused
@@ -324,9 +339,11 @@ impl Worker {
         self.refusal = Some((number, message));
     }
 
+    /// A new steady-state window, opening the run's transient after the
+    /// last change.
     fn reset_distribution(&mut self) {
-        self.histogram = Histogram::new(-DISTRIBUTION_RANGE, DISTRIBUTION_RANGE, DISTRIBUTION_BINS);
-        self.samples = 0;
+        self.window = LiveWindow::new(&resolved(&self.params), self.change[0]);
+        self.verdict = (0, None);
         self.distribution = None;
     }
 
@@ -373,6 +390,7 @@ impl Worker {
                     self.crystalline = None;
                 }
             }
+            SimCommand::StopAt(t) => self.stop_at = t,
             SimCommand::Quit => return false,
         }
         true
@@ -425,9 +443,18 @@ impl Worker {
         !self.paused && self.sim.is_some() && !matches!(self.status, Status::Failed(_))
     }
 
+    /// Advances the gas to `t`, stopping at each of the window's sample
+    /// instants on the way (which leaves the trajectory as it is).
     fn advance_to(&mut self, t: f64) {
         let Some(sim) = &mut self.sim else { return };
-        if let Err(e) = sim.advance_to(t) {
+        let mut result = Ok(());
+        while result.is_ok() && self.window.next_instant() <= t {
+            result = sim.advance_to(self.window.next_instant());
+            if result.is_ok() {
+                self.window.sample(sim);
+            }
+        }
+        if let Err(e) = result.and_then(|()| sim.advance_to(t)) {
             let message = e.to_string();
             self.fail(message);
             return;
@@ -464,9 +491,17 @@ impl Worker {
         };
         // at most ten driving periods (or mean free times) per chunk, so
         // commands are read and snapshots published often
-        let chunk = target.min(t0 + self.slice()).min(self.limit);
+        let chunk = target
+            .min(t0 + self.slice())
+            .min(self.limit)
+            .min(self.stop_at);
         if chunk > t0 {
             self.advance_to(chunk);
+        }
+        if self.sim.as_ref().is_some_and(|s| s.time() >= self.stop_at) && self.is_running() {
+            self.paused = true;
+            self.status = Status::Paused;
+            self.refresh_distribution();
         }
     }
 
@@ -475,22 +510,6 @@ impl Worker {
         // The temperature from the engine's running kinetic energy, not a
         // sum over all disks (this runs after every slice of simulation).
         self.history.push([sim.time(), sim.running_temperature()]);
-        // velocity distribution, relative to the rms component (two passes
-        // over the disks, nothing copied); in large gases every k-th disk,
-        // at most DISTRIBUTION_DISKS a slice, so that the slices stay
-        // simulation
-        let stride = sim.len().div_ceil(DISTRIBUTION_DISKS).max(1);
-        let vx = || sim.disks().iter().step_by(stride).map(|d| d.vel[0]);
-        let n = vx().count() as f64;
-        let mean = vx().sum::<f64>() / n;
-        let var = vx().map(|v| (v - mean).powi(2)).sum::<f64>() / n;
-        if var > 0.0 && var.is_finite() {
-            let sd = var.sqrt();
-            for v in vx() {
-                self.histogram.add((v - mean) / sd);
-            }
-            self.samples += n as u64;
-        }
         // rates
         let now = Instant::now();
         let (since, collisions, sim_time) = self.rate_clock;
@@ -503,17 +522,14 @@ impl Worker {
         }
     }
 
-    /// The stationarity test of T over the history since the last change,
-    /// after the run protocol's floor of 5 mean-field relaxation times.
-    fn steady_since_change(&self) -> Option<Stationarity> {
-        let lambda = self.params.mean_field().relaxation_rate()?;
-        let from = self.change[0] + 5.0 / lambda;
-        let points = &self.history.points;
-        let start = points.partition_point(|p| p[0] < from);
-        let t: Vec<f64> = points[start..].iter().map(|p| p[1]).collect();
-        (t.len() >= crate::analysis::stationarity::MIN_SAMPLES)
-            .then(|| stationarity(&t))
-            .flatten()
+    /// The stationarity test of the steady-state window since the last
+    /// change (remade only when it has new samples).
+    fn steady_since_change(&mut self) -> Option<Stationarity> {
+        let samples = self.window.samples();
+        if self.verdict.0 != samples {
+            self.verdict = (samples, self.window.verdict());
+        }
+        self.verdict.1
     }
 
     /// Makes the next snapshot's velocity distribution and fit afresh
@@ -536,27 +552,27 @@ impl Worker {
         self.distribution.as_ref().map(|(_, d)| d.clone())
     }
 
+    /// The window's distribution of `v_x` over its rms in the declared
+    /// method's layout, and its fit: the run's `alpha`.
     fn make_distribution(&self) -> Option<VelocityDistribution> {
-        if self.samples == 0 {
-            return None;
-        }
-        let h = &self.histogram;
-        let centers: Vec<f64> = (0..h.counts().len())
-            .map(|k| {
-                let (lo, hi) = h.edges(k);
-                0.5 * (lo + hi)
-            })
-            .collect();
-        let density = h.density();
-        let counts = h.counts().to_vec();
-        // the declared method, as every α of the figures
-        let as_f64: Vec<f64> = counts.iter().map(|&c| c as f64).collect();
-        let fit = DECLARED.fit_layout(&centers, &as_f64);
+        let (h, moments) = self.window.velocities()?;
+        let counts = match self.window.scaled() {
+            // a cooling gas: each instant over its own rms
+            Some(scaled) => scaled.counts().iter().map(|&c| c as f64).collect(),
+            None => layout_counts(&h, moments.summary()?.variance)?,
+        };
+        let total: f64 = counts.iter().sum();
+        let fit = DECLARED.fit_layout(&layout_centers(), &counts);
+        let dt = resolved(&self.params).sample_interval();
+        let groups = h.total() / self.params.n.max(1) as u64;
+        let end = self.window.last_sampled()?;
         Some(VelocityDistribution {
-            centers,
-            density,
+            centers: layout_centers(),
+            density: counts.iter().map(|c| c / (total * LAYOUT_BIN)).collect(),
             counts,
-            samples: self.samples,
+            samples: h.total(),
+            window: [end - groups as f64 * dt, end],
+            per_instant: self.window.scaled().is_some(),
             fit,
         })
     }
@@ -584,6 +600,7 @@ impl Worker {
             clusters: Vec::new(),
             change: [0.0, 0.0],
             steady: None,
+            window_opens_at: self.window.opens_at(),
             distribution: None,
             status: self.status.clone(),
             engine: EngineSettings {
@@ -611,6 +628,7 @@ impl Worker {
             return matches!(self.status, Status::Failed(_)).then(|| self.failure_snapshot());
         }
         let distribution = self.distribution();
+        let steady = self.steady_since_change();
         let sim = self.sim.as_ref().expect("built");
         let mut s = spent.unwrap_or_else(|| self.failure_snapshot());
         let g = sim.geometry();
@@ -656,7 +674,8 @@ impl Worker {
             s.color_values = picture::color_values(&s.gas, self.color_mode);
         }
         let since_on = (sim.tallies() - self.on).counts;
-        let running = self.is_running();
+        // a side paused at its --until instant shows the rates it ran at
+        let running = self.is_running() || sim.time() >= self.stop_at;
         s.params.clone_from(&self.params);
         s.temperature = sim.running_temperature();
         s.color_mode = self.color_mode;
@@ -668,7 +687,8 @@ impl Worker {
         s.crystalline_fraction = self.crystalline;
         s.clusters.clone_from(&self.clusters.points);
         s.change = self.change;
-        s.steady = self.steady_since_change();
+        s.steady = steady;
+        s.window_opens_at = self.window.opens_at();
         s.distribution = distribution;
         s.status.clone_from(&self.status);
         s.engine = EngineSettings::of(&sim.settings());
@@ -888,6 +908,64 @@ mod tests {
     }
 
     #[test]
+    fn the_windows_distribution_and_verdict_are_the_runs_whatever_the_slices() {
+        // the fig3 gas with its window opening at 0.5 s and samples every
+        // 0.01 s, advanced in slices that are no sample instants
+        let p = Params {
+            transient: Some(0.5),
+            sample: Some(0.01),
+            ..small()
+        };
+        let mut w = Worker::new(p.clone());
+        w.reset();
+        let mut t = 0.0;
+        for k in 0..400 {
+            t += 0.0037 * (1 + k % 7) as f64;
+            w.advance_to(t);
+        }
+        assert!(matches!(w.status, Status::Running), "{:?}", w.status);
+        let end = w.window.last_sampled().expect("window samples");
+        assert!(end > 5.0 && end <= t, "{end} {t}");
+        let d = w.make_distribution().expect("a distribution");
+        let verdict = w.steady_since_change().expect("a verdict");
+        // the run that ends at the window's last instant
+        let run = crate::experiment::run::run(&Params { t_end: end, ..p }, &mut |_| {}).unwrap();
+        let alpha = run.report.alpha.as_ref().expect("the run's fit");
+        let fit = d.fit.expect("the window's fit");
+        assert_eq!((fit.alpha, fit.b, fit.f0), (alpha.alpha, alpha.b, alpha.f0));
+        let evidence = run.report.steady_state.expect("the run's evidence");
+        assert_eq!(verdict.drift_z, evidence.drift_z);
+        assert_eq!(verdict.stationary, evidence.stationary);
+        assert_eq!(
+            d.samples,
+            run.histogram.as_ref().map_or(0, |h| h.total()),
+            "velocities in the window"
+        );
+        assert!((d.window[0] - evidence.histogram_from_s.unwrap() + 0.01).abs() < 1e-9);
+        assert_eq!(d.window[1], end);
+    }
+
+    #[test]
+    fn a_worker_told_to_stop_at_an_instant_pauses_there_with_its_distribution_remade() {
+        let mut w = Worker::new(Params {
+            transient: Some(0.2),
+            sample: Some(0.01),
+            ..small()
+        });
+        w.reset();
+        w.apply(SimCommand::StopAt(1.234));
+        for _ in 0..10_000 {
+            w.run_for(Duration::from_millis(1), Duration::from_millis(1));
+            let _ = w.snapshot();
+        }
+        let s = w.snapshot().unwrap();
+        assert_eq!(s.gas.time, 1.234);
+        assert_eq!(s.status, Status::Paused);
+        let d = s.distribution.expect("a distribution");
+        assert!((d.window[1] - 1.23).abs() < 1e-12, "{:?}", d.window);
+    }
+
+    #[test]
     fn commands_apply_in_order_and_live_changes_reach_the_engine() {
         let mut w = Worker::new(small());
         w.reset();
@@ -963,12 +1041,17 @@ mod tests {
                 w.apply(SimCommand::Step);
             }
         };
-        // the floor is 5 mean-field relaxation times, 10 s for fig3
+        // the window opens after the run's transient, 5 mean-field
+        // relaxation times (10 s for fig3), and is sampled every t_end/1000
         let floor = 5.0 / small().mean_field().relaxation_rate().unwrap();
         assert!((5.0..20.0).contains(&floor), "{floor}");
+        assert_eq!(
+            w.snapshot().unwrap().window_opens_at,
+            (floor / 0.4).ceil() * 0.4
+        );
         steps(&mut w, 200);
         assert_eq!(w.snapshot().unwrap().steady, None, "within the floor");
-        steps(&mut w, (floor * small().f_dr) as usize + 1000);
+        steps(&mut w, ((floor + 45.0 * 0.4) * small().f_dr) as usize);
         let s = w
             .snapshot()
             .unwrap()

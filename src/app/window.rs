@@ -86,6 +86,17 @@ pub struct SideReport {
     pub collisions_per_s: f64,
     /// Simulated seconds per wall second, recently.
     pub real_time_factor: f64,
+    /// The α of the last snapshot's velocity distribution (the declared
+    /// fit over the steady-state window since the last change, as `run`
+    /// measures it), when there is one.
+    pub alpha: Option<f64>,
+    /// The window that distribution covers, s.
+    pub distribution_window_s: Option<[f64; 2]>,
+    /// Whether the window's temperature passed its stationarity test.
+    pub steady: Option<bool>,
+    /// When the steady-state window since the last change opened (the
+    /// run's transient after it), s.
+    pub window_opens_at_s: Option<f64>,
     /// Settings the engine held at the end.
     pub engine: Option<super::simulation_thread::EngineSettings>,
     /// Failure message of the simulation, if it stopped.
@@ -170,6 +181,7 @@ impl Side {
         params: Params,
         color_mode: ColorMode,
         clusters: bool,
+        until: Option<f64>,
         pace: &Arc<Pace>,
         k: usize,
     ) -> Side {
@@ -178,6 +190,9 @@ impl Side {
             let _ = sim.commands.send(SimCommand::SetColorMode(color_mode));
         }
         let _ = sim.commands.send(SimCommand::SetClusterMeasure(clusters));
+        if let Some(t) = until {
+            let _ = sim.commands.send(SimCommand::StopAt(t));
+        }
         Side {
             sim,
             latest: None,
@@ -202,6 +217,15 @@ impl Side {
             crystalline_fraction: latest.and_then(|s| s.crystalline_fraction),
             collisions_per_s: latest.map_or(0.0, |s| s.collisions_per_s),
             real_time_factor: latest.map_or(0.0, |s| s.real_time_factor),
+            alpha: latest
+                .and_then(|s| s.distribution.as_ref())
+                .and_then(|d| d.fit)
+                .map(|f| f.alpha),
+            distribution_window_s: latest
+                .and_then(|s| s.distribution.as_ref())
+                .map(|d| d.window),
+            steady: latest.and_then(|s| s.steady).map(|e| e.stationary),
+            window_opens_at_s: latest.map(|s| s.window_opens_at),
             engine: latest.map(|s| s.engine),
             failure: latest.and_then(|s| match &s.status {
                 Status::Failed(m) => Some(m.clone()),
@@ -244,6 +268,7 @@ pub fn run_window(options: WindowOptions) -> Result<WindowReport, WindowError> {
         options.params.clone(),
         options.color_mode,
         controls.show_clusters,
+        options.until,
         &pace,
         0,
     )];
@@ -253,6 +278,7 @@ pub fn run_window(options: WindowOptions) -> Result<WindowReport, WindowError> {
             params.clone(),
             options.color_mode,
             controls.show_clusters,
+            options.until,
             &pace,
             1,
         ));
@@ -494,6 +520,7 @@ impl App {
                 params,
                 self.controls.color_mode,
                 self.controls.show_clusters,
+                self.options.until,
                 &self.pace,
                 1,
             );

@@ -23,7 +23,7 @@ pub struct GuiArgs {
     /// Draw this many frames, then close (for scripts and tests)
     #[arg(long, value_name = "N")]
     frames: Option<u64>,
-    /// Close at the first frame that shows this much simulated time, s, on every side (for scripts and pictures whose captions give the time)
+    /// Pause every side at exactly this simulated time, s (its distribution and fit remade there), and close at the first frame that shows it (for scripts and pictures whose captions give the time)
     #[arg(long, value_name = "SECONDS")]
     until: Option<f64>,
     /// With --frames or --until: save what the window showed in its last frame as this PNG

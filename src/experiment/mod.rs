@@ -8,6 +8,7 @@ pub mod dynamics;
 pub mod files;
 pub mod gsd;
 pub mod live_gas;
+pub mod live_window;
 pub mod report;
 pub mod run;
 pub mod runaway;

@@ -209,11 +209,7 @@ impl AlphaSummary {
     /// The declared fit of the histogram `h` of `v_x` (m/s), whose
     /// variance is `var` (m²/s²).
     pub fn of(h: &Histogram, var: f64) -> Option<Self> {
-        if !(var.is_finite() && var > 0.0) || h.total() == 0 {
-            return None;
-        }
-        let mut counts = vec![0.0; LAYOUT_BINS];
-        add_to_layout(&mut counts, h.edges(0).0, h.width(), h.counts(), var.sqrt());
+        let counts = layout_counts(h, var)?;
         let fit = DECLARED.fit_layout(&layout_centers(), &counts)?;
         Some(AlphaSummary {
             alpha: fit.alpha,
@@ -223,6 +219,19 @@ impl AlphaSummary {
             method: DECLARED.label(),
         })
     }
+}
+
+/// The histogram `h` of `v_x` (m/s), whose variance is `var` (m²/s²), as
+/// counts in the declared method's layout (bins of `v_x` over its rms,
+/// [`layout_centers`]): what the declared fit is made on. `None` without
+/// samples or spread.
+pub fn layout_counts(h: &Histogram, var: f64) -> Option<Vec<f64>> {
+    if !(var.is_finite() && var > 0.0) || h.total() == 0 {
+        return None;
+    }
+    let mut counts = vec![0.0; LAYOUT_BINS];
+    add_to_layout(&mut counts, h.edges(0).0, h.width(), h.counts(), var.sqrt());
+    Some(counts)
 }
 
 /// A finished run: its report, trace, velocity histogram and final state.

@@ -233,12 +233,6 @@ mod tests {
     fn the_pooled_layout_is_the_declared_methods_layout() {
         let width = 2.0 * RANGE / BINS as f64;
         assert!((width - crate::analysis::alpha_method::LAYOUT_BIN).abs() < 1e-12);
-        #[cfg(feature = "gui")]
-        {
-            let window = 2.0 * crate::app::simulation_thread::DISTRIBUTION_RANGE
-                / crate::app::simulation_thread::DISTRIBUTION_BINS as f64;
-            assert!((window - width).abs() < 1e-12, "the window's bins");
-        }
     }
 
     #[test]
