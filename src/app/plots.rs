@@ -82,215 +82,275 @@ impl Controls {
             ui.label("waiting for the first snapshot…");
             return;
         }
-        let compare = snaps.len() > 1;
-        let name = |base: &str, k: usize| {
-            if compare {
-                format!("{base} {}", SIDE_NAMES[k])
-            } else {
-                base.to_string()
-            }
-        };
         let plots = if self.show_clusters { 3.0 } else { 2.0 };
-        let height = ((ui.available_height() - 48.0 * plots) / plots - 8.0).max(100.0);
-        // About one point per pixel column (the smallest and the largest
-        // of each): a line of thousands of points costs the software
-        // rasteriser more than the rest of the window.
-        let columns = ui.available_width().max(50.0) as usize;
         let now = snaps
             .iter()
             .flatten()
             .map(|s| s.gas.time)
             .fold(0.0, f64::max);
-        let from = PLOT_WINDOWS[self.plot_window].0.map(|w| now - w);
-        let recent = |points: &[[f64; 2]]| -> Vec<[f64; 2]> {
-            let start = from.map_or(0, |t0| points.partition_point(|p| p[0] < t0));
-            decimate(&points[start..], columns)
+        let layout = PlotLayout {
+            snaps,
+            compare: snaps.len() > 1,
+            height: ((ui.available_height() - 48.0 * plots) / plots - 8.0).max(100.0),
+            // About one point per pixel column (the smallest and the
+            // largest of each): a line of thousands of points costs the
+            // software rasteriser more than the rest of the window.
+            columns: ui.available_width().max(50.0) as usize,
+            from: PLOT_WINDOWS[self.plot_window].0.map(|w| now - w),
+            now,
         };
-        // the time axis's width in pixels, less the y axis's labels
-        let axis_pixels = (columns as f32 - 60.0).max(40.0);
-        let x_bounds = |plot: Plot<'static>, from: Option<f64>, now: f64| -> Plot<'static> {
-            plot.include_x(from.map_or(0.0, |t0| t0.max(0.0)))
-                .include_x(now)
-                .x_grid_spacer(move |input| spaced_marks(input, axis_pixels))
-                .x_axis_formatter(|mark, _| time_label(mark))
-        };
+        temperature_plot(ui, &layout, self.log_temperature);
+        distribution_plot(ui, &layout);
+        if self.show_clusters {
+            clusters_plot(ui, &layout);
+        }
+    }
+}
 
-        // Beside each other, each side's T is shown over its own T_mf
-        // (the paper's Fig. 2 ratio): the two gases' temperatures can
-        // differ by orders of magnitude.
-        let t_mf: Vec<Option<f64>> = snaps
+/// What the three live plots share: the snapshots, their sizes and the
+/// simulated time they show.
+#[derive(Clone, Copy)]
+struct PlotLayout<'a> {
+    snaps: &'a [Option<&'a Snapshot>],
+    /// Two sides beside each other.
+    compare: bool,
+    /// Each plot's height, points.
+    height: f32,
+    /// Pixel columns of a plot (a line gets about one point per column).
+    columns: usize,
+    /// Start of the time plots' window, s (`None`: all of the history).
+    from: Option<f64>,
+    /// The latest simulated time of any side, s.
+    now: f64,
+}
+
+impl PlotLayout<'_> {
+    /// A series' name, with the side's in the compare view.
+    fn name(&self, base: &str, k: usize) -> String {
+        if self.compare {
+            format!("{base} {}", SIDE_NAMES[k])
+        } else {
+            base.to_string()
+        }
+    }
+
+    /// The points of a time series inside the window, decimated to the
+    /// plot's columns.
+    fn recent(&self, points: &[[f64; 2]]) -> Vec<[f64; 2]> {
+        let start = self
+            .from
+            .map_or(0, |t0| points.partition_point(|p| p[0] < t0));
+        decimate(&points[start..], self.columns)
+    }
+
+    /// A time plot's x range and ticks.
+    fn x_bounds(&self, plot: Plot<'static>) -> Plot<'static> {
+        // the time axis's width in pixels, less the y axis's labels
+        let axis_pixels = (self.columns as f32 - 60.0).max(40.0);
+        plot.include_x(self.from.map_or(0.0, |t0| t0.max(0.0)))
+            .include_x(self.now)
+            .x_grid_spacer(move |input| spaced_marks(input, axis_pixels))
+            .x_axis_formatter(|mark, _| time_label(mark))
+    }
+}
+
+/// T(t) with T_mf (Eq. 4) and the solution of Eq. 3 from the last change
+/// (each side over its own T_mf beside each other), on a log axis if `log`.
+fn temperature_plot(ui: &mut egui::Ui, l: &PlotLayout, log: bool) {
+    let PlotLayout {
+        snaps,
+        compare,
+        height,
+        from,
+        ..
+    } = *l;
+    let name = |base: &str, k: usize| l.name(base, k);
+    // Beside each other, each side's T is shown over its own T_mf
+    // (the paper's Fig. 2 ratio): the two gases' temperatures can
+    // differ by orders of magnitude.
+    let t_mf: Vec<Option<f64>> = snaps
+        .iter()
+        .map(|s| {
+            s.and_then(|s| s.params.mean_field().steady_temperature())
+                .filter(|t| t.is_finite() && *t > 0.0)
+        })
+        .collect();
+    let ratio = compare
+        && t_mf
             .iter()
-            .map(|s| {
-                s.and_then(|s| s.params.mean_field().steady_temperature())
-                    .filter(|t| t.is_finite() && *t > 0.0)
-            })
-            .collect();
-        let ratio = compare
-            && t_mf
-                .iter()
-                .zip(snaps)
-                .all(|(t, s)| t.is_some() || s.is_none());
-        if ratio {
-            ui.label(RichText::new("Temperature over mean field, T / T_mf").strong())
+            .zip(snaps)
+            .all(|(t, s)| t.is_some() || s.is_none());
+    if ratio {
+        ui.label(RichText::new("Temperature over mean field, T / T_mf").strong())
                 .on_hover_text("Each side's measured T over its mean-field steady state T_mf (Eq. 4), with the mean-field solution of Eq. 3 from the last change (dashed); 1 is the mean-field prediction");
-        } else {
-            ui.label(RichText::new("Temperature T(t)").strong())
+    } else {
+        ui.label(RichText::new("Temperature T(t)").strong())
                 .on_hover_text("Measured T, the mean-field steady state T_mf (Eq. 4, dotted) and the mean-field solution of Eq. 3 from the last change (dashed)");
-        }
-        let log = self.log_temperature;
-        // on the log axis the plot holds log10 of each value
-        let y_of = move |v: f64| if log { v.log10() } else { v };
-        let y_label = match (ratio, log) {
-            (true, false) => "T / T_mf",
-            (true, true) => "T / T_mf (log scale)",
-            (false, false) => "T = E / (N m v_r²)",
-            (false, true) => "T = E / (N m v_r²) (log scale)",
-        };
-        // The keys of the plots are rows of coloured words above them, not
-        // legends inside: nothing can hide a datum.
-        let haff = !compare && snaps.iter().flatten().any(|s| s.params.h_dr == 0.0);
-        let mut t_key: Vec<(&str, Color32, String)> = if compare {
-            (0..snaps.len())
-                .map(|k| ("—", SIDE_COLORS[k], format!("T {}", SIDE_NAMES[k])))
-                .collect()
-        } else {
-            vec![("—", SIDE_COLORS[0], "T".into())]
-        };
-        let theory = if haff {
-            "Haff's law T₀/(1 + t/τ)² from the change"
-        } else if compare {
-            "Eq. 3 from last change (each side's colour)"
-        } else {
-            "Eq. 3 from last change"
-        };
-        let (theory_color, steady_color, steady) = match (compare, ratio) {
-            (true, true) => (GREY, GREY, "T_mf (= 1)"),
-            (true, false) => (GREY, GREY, "T_mf (Eq. 4)"),
-            (false, _) => (ORANGE, RED, "T_mf (Eq. 4)"),
-        };
-        t_key.push(("- -", theory_color, theory.into()));
-        if !haff {
-            t_key.push(("···", steady_color, steady.into()));
-        }
-        key(ui, &t_key);
-        let mut temperature = Plot::new("temperature")
-            .show_background(false)
-            .height(height)
-            .x_axis_label("t (s)")
-            .y_axis_label(y_label)
-            .allow_scroll(false);
-        temperature = if log {
-            temperature
-                .y_grid_spacer(move |input| decade_marks(input, height))
-                .y_axis_formatter(|mark, _| log_label(mark.value))
-        } else {
-            // round steps, 2-5 labelled marks (egui's own spacer leaves a
-            // short plot with two)
-            temperature
-                .include_y(0.0)
-                .y_grid_spacer(time_marks)
-                .y_axis_formatter(|mark, _| value_label(mark))
-        };
-        x_bounds(temperature, from, now).show(ui, |plot| {
-            for (k, s) in snaps.iter().enumerate() {
-                let Some(s) = s else { continue };
-                let (data, theory, steady) = if compare {
-                    (SIDE_COLORS[k], SIDE_COLORS[k], SIDE_COLORS[k])
-                } else {
-                    (
-                        SIDE_COLORS[0],
-                        Color32::from_rgb(220, 120, 0),
-                        Color32::from_rgb(200, 30, 30),
-                    )
-                };
-                let scale = if ratio {
-                    t_mf[k].map_or(1.0, |t| 1.0 / t)
-                } else {
-                    1.0
-                };
-                let mut history = recent(&s.history);
-                for p in &mut history {
-                    p[1] = y_of(p[1] * scale);
-                }
-                history.retain(|p| p[1].is_finite());
-                // beside each other the left line is drawn wider, so the
-                // right one on top of it never hides it
-                let width = if compare { [3.0, 1.5][k] } else { 1.5 };
-                plot.line(Line::new(name("T", k), history).color(data).width(width));
-                let mf = s.params.mean_field();
-                let t_start = from.map_or(s.change[0], |t0| t0.max(s.change[0]));
-                let t_end = s.gas.time.max(t_start + 1e-9);
-                let times: Vec<f64> = (0..=100)
-                    .map(|j| t_start + (t_end - t_start) * j as f64 / 100.0)
-                    .collect();
-                let rel: Vec<f64> = times.iter().map(|t| t - s.change[0]).collect();
-                let ode = mf.solve(s.change[1], &rel);
-                let ode_points: PlotPoints = times
-                    .iter()
-                    .zip(&ode)
-                    .map(|(&t, &y)| [t, y_of(y * scale)])
-                    .filter(|p| p[1].is_finite())
-                    .collect();
-                // (unnamed beside each other: the legend keeps to the data);
-                // without driving Eq. 3 is Haff's law
-                let ode_name = if compare {
-                    String::new()
-                } else if s.params.h_dr == 0.0 {
-                    "Haff's law T₀/(1 + t/τ)² from the change".into()
-                } else {
-                    "Eq. 3 from last change".into()
-                };
-                plot.line(
-                    Line::new(ode_name, ode_points)
-                        .color(theory)
-                        .style(egui_plot::LineStyle::dashed_loose()),
-                );
-                if ratio {
-                    if k == 0 {
-                        plot.hline(
-                            HLine::new("T_mf", y_of(1.0))
-                                .color(Color32::from_rgb(150, 150, 150))
-                                .style(egui_plot::LineStyle::dotted_dense()),
-                        );
-                    }
-                } else if let Some(t_mf) = mf.steady_temperature()
-                    && t_mf.is_finite()
-                {
+    }
+    // on the log axis the plot holds log10 of each value
+    let y_of = move |v: f64| if log { v.log10() } else { v };
+    let y_label = match (ratio, log) {
+        (true, false) => "T / T_mf",
+        (true, true) => "T / T_mf (log scale)",
+        (false, false) => "T = E / (N m v_r²)",
+        (false, true) => "T = E / (N m v_r²) (log scale)",
+    };
+    // The keys of the plots are rows of coloured words above them, not
+    // legends inside: nothing can hide a datum.
+    let haff = !compare && snaps.iter().flatten().any(|s| s.params.h_dr == 0.0);
+    let mut t_key: Vec<(&str, Color32, String)> = if compare {
+        (0..snaps.len())
+            .map(|k| ("—", SIDE_COLORS[k], format!("T {}", SIDE_NAMES[k])))
+            .collect()
+    } else {
+        vec![("—", SIDE_COLORS[0], "T".into())]
+    };
+    let theory = if haff {
+        "Haff's law T₀/(1 + t/τ)² from the change"
+    } else if compare {
+        "Eq. 3 from last change (each side's colour)"
+    } else {
+        "Eq. 3 from last change"
+    };
+    let (theory_color, steady_color, steady) = match (compare, ratio) {
+        (true, true) => (GREY, GREY, "T_mf (= 1)"),
+        (true, false) => (GREY, GREY, "T_mf (Eq. 4)"),
+        (false, _) => (ORANGE, RED, "T_mf (Eq. 4)"),
+    };
+    t_key.push(("- -", theory_color, theory.into()));
+    if !haff {
+        t_key.push(("···", steady_color, steady.into()));
+    }
+    key(ui, &t_key);
+    let mut temperature = Plot::new("temperature")
+        .show_background(false)
+        .height(height)
+        .x_axis_label("t (s)")
+        .y_axis_label(y_label)
+        .allow_scroll(false);
+    temperature = if log {
+        temperature
+            .y_grid_spacer(move |input| decade_marks(input, height))
+            .y_axis_formatter(|mark, _| log_label(mark.value))
+    } else {
+        // round steps, 2-5 labelled marks (egui's own spacer leaves a
+        // short plot with two)
+        temperature
+            .include_y(0.0)
+            .y_grid_spacer(time_marks)
+            .y_axis_formatter(|mark, _| value_label(mark))
+    };
+    l.x_bounds(temperature).show(ui, |plot| {
+        for (k, s) in snaps.iter().enumerate() {
+            let Some(s) = s else { continue };
+            let (data, theory, steady) = if compare {
+                (SIDE_COLORS[k], SIDE_COLORS[k], SIDE_COLORS[k])
+            } else {
+                (
+                    SIDE_COLORS[0],
+                    Color32::from_rgb(220, 120, 0),
+                    Color32::from_rgb(200, 30, 30),
+                )
+            };
+            let scale = if ratio {
+                t_mf[k].map_or(1.0, |t| 1.0 / t)
+            } else {
+                1.0
+            };
+            let mut history = l.recent(&s.history);
+            for p in &mut history {
+                p[1] = y_of(p[1] * scale);
+            }
+            history.retain(|p| p[1].is_finite());
+            // beside each other the left line is drawn wider, so the
+            // right one on top of it never hides it
+            let width = if compare { [3.0, 1.5][k] } else { 1.5 };
+            plot.line(Line::new(name("T", k), history).color(data).width(width));
+            let mf = s.params.mean_field();
+            let t_start = from.map_or(s.change[0], |t0| t0.max(s.change[0]));
+            let t_end = s.gas.time.max(t_start + 1e-9);
+            let times: Vec<f64> = (0..=100)
+                .map(|j| t_start + (t_end - t_start) * j as f64 / 100.0)
+                .collect();
+            let rel: Vec<f64> = times.iter().map(|t| t - s.change[0]).collect();
+            let ode = mf.solve(s.change[1], &rel);
+            let ode_points: PlotPoints = times
+                .iter()
+                .zip(&ode)
+                .map(|(&t, &y)| [t, y_of(y * scale)])
+                .filter(|p| p[1].is_finite())
+                .collect();
+            // (unnamed beside each other: the legend keeps to the data);
+            // without driving Eq. 3 is Haff's law
+            let ode_name = if compare {
+                String::new()
+            } else if s.params.h_dr == 0.0 {
+                "Haff's law T₀/(1 + t/τ)² from the change".into()
+            } else {
+                "Eq. 3 from last change".into()
+            };
+            plot.line(
+                Line::new(ode_name, ode_points)
+                    .color(theory)
+                    .style(egui_plot::LineStyle::dashed_loose()),
+            );
+            if ratio {
+                if k == 0 {
                     plot.hline(
-                        HLine::new(name("T_mf", k), y_of(t_mf))
-                            .color(steady)
+                        HLine::new("T_mf", y_of(1.0))
+                            .color(Color32::from_rgb(150, 150, 150))
                             .style(egui_plot::LineStyle::dotted_dense()),
                     );
                 }
+            } else if let Some(t_mf) = mf.steady_temperature()
+                && t_mf.is_finite()
+            {
+                plot.hline(
+                    HLine::new(name("T_mf", k), y_of(t_mf))
+                        .color(steady)
+                        .style(egui_plot::LineStyle::dotted_dense()),
+                );
             }
-        });
+        }
+    });
+}
 
-        ui.label(RichText::new("Velocity distribution f(v_x)").strong())
+/// f(v_x) over its rms with the Gaussian and the declared fit, each side's
+/// window named under the plot.
+fn distribution_plot(ui: &mut egui::Ui, l: &PlotLayout) {
+    let PlotLayout {
+        snaps,
+        compare,
+        height,
+        ..
+    } = *l;
+    let name = |base: &str, k: usize| l.name(base, k);
+    ui.label(RichText::new("Velocity distribution f(v_x)").strong())
             .on_hover_text("Histogram of v_x over its rms in the steady-state window since the last change, measured as `run` measures it: every disk at each sample instant after the transient (and after the transient its stationarity test finds), log scale; the Gaussian of the same width and the declared fit f0 exp(-B |v|^α), the α `run --json` reports for the same gas, sample interval and end");
-        let mut fits = Vec::new();
-        let mut f_key: Vec<(&str, Color32, String)> = if compare {
-            (0..snaps.len())
-                .map(|k| {
-                    (
-                        "●",
-                        SIDE_COLORS[k],
-                        format!("f(v_x) {} with its fit", SIDE_NAMES[k]),
-                    )
-                })
-                .collect()
-        } else {
-            vec![
-                ("●", SIDE_COLORS[0], "f(v_x)".into()),
+    let mut fits = Vec::new();
+    let mut f_key: Vec<(&str, Color32, String)> = if compare {
+        (0..snaps.len())
+            .map(|k| {
                 (
-                    "—",
-                    Color32::from_rgb(220, 120, 0),
-                    "fit f₀ exp(−B |v|^α)".into(),
-                ),
-            ]
-        };
-        f_key.push(("—", GREY, "Gaussian".into()));
-        key(ui, &f_key);
-        Plot::new("distribution")
+                    "●",
+                    SIDE_COLORS[k],
+                    format!("f(v_x) {} with its fit", SIDE_NAMES[k]),
+                )
+            })
+            .collect()
+    } else {
+        vec![
+            ("●", SIDE_COLORS[0], "f(v_x)".into()),
+            (
+                "—",
+                Color32::from_rgb(220, 120, 0),
+                "fit f₀ exp(−B |v|^α)".into(),
+            ),
+        ]
+    };
+    f_key.push(("—", GREY, "Gaussian".into()));
+    key(ui, &f_key);
+    Plot::new("distribution")
             .show_background(false)
             .height(height)
             .x_axis_label("v_x / rms")
@@ -379,42 +439,45 @@ impl Controls {
                     ));
                 }
             });
-        for f in fits {
-            ui.label(f);
-        }
-
-        if self.show_clusters {
-            ui.label(RichText::new("Clusters: crystalline fraction").strong())
-                .on_hover_text("Share of disks whose local hexatic order q6 is at least 0.7: near 0 in a homogeneous gas, large once crystalline clusters form (Fig. 1)");
-            if compare {
-                let k: Vec<(&str, Color32, String)> = (0..snaps.len())
-                    .map(|k| ("—", SIDE_COLORS[k], SIDE_NAMES[k].to_string()))
-                    .collect();
-                key(ui, &k);
-            }
-            x_bounds(
-                Plot::new("clusters")
-                    .show_background(false)
-                    .height(height)
-                    .x_axis_label("t (s)")
-                    .y_axis_label("crystalline fraction")
-                    .allow_scroll(false)
-                    .include_y(0.0)
-                    .include_y(1.0),
-                from,
-                now,
-            )
-            .show(ui, |plot| {
-                for (k, s) in snaps.iter().enumerate() {
-                    let Some(s) = s else { continue };
-                    plot.line(
-                        Line::new(name("crystalline", k), recent(&s.clusters))
-                            .color(SIDE_COLORS[k]),
-                    );
-                }
-            });
-        }
+    for f in fits {
+        ui.label(f);
     }
+}
+
+/// The crystalline fraction against time.
+fn clusters_plot(ui: &mut egui::Ui, l: &PlotLayout) {
+    let PlotLayout {
+        snaps,
+        compare,
+        height,
+        ..
+    } = *l;
+    ui.label(RichText::new("Clusters: crystalline fraction").strong())
+            .on_hover_text("Share of disks whose local hexatic order q6 is at least 0.7: near 0 in a homogeneous gas, large once crystalline clusters form (Fig. 1)");
+    if compare {
+        let k: Vec<(&str, Color32, String)> = (0..snaps.len())
+            .map(|k| ("—", SIDE_COLORS[k], SIDE_NAMES[k].to_string()))
+            .collect();
+        key(ui, &k);
+    }
+    l.x_bounds(
+        Plot::new("clusters")
+            .show_background(false)
+            .height(height)
+            .x_axis_label("t (s)")
+            .y_axis_label("crystalline fraction")
+            .allow_scroll(false)
+            .include_y(0.0)
+            .include_y(1.0),
+    )
+    .show(ui, |plot| {
+        for (k, s) in snaps.iter().enumerate() {
+            let Some(s) = s else { continue };
+            plot.line(
+                Line::new(l.name("crystalline", k), l.recent(&s.clusters)).color(SIDE_COLORS[k]),
+            );
+        }
+    });
 }
 
 /// Grid marks of a time axis: a labelled tick every 1, 2 or 5 × 10^k
