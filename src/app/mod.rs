@@ -7,5 +7,7 @@ pub mod mailbox;
 pub mod plots;
 pub mod recorder;
 pub mod simulation_thread;
+pub mod snapshot;
 pub mod ui;
 pub mod window;
+pub mod worker;
