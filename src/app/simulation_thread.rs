@@ -250,16 +250,9 @@ fn panic_message(p: Box<dyn std::any::Any + Send>) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::physics::Preset;
+    use crate::app::worker::tests::small;
     use crate::physics::live::LiveField;
     use crate::picture::ColorMode;
-
-    fn small() -> Params {
-        Params {
-            n: 100,
-            ..Preset::find("fig3").unwrap().params()
-        }
-    }
 
     #[test]
     fn the_thread_publishes_snapshots_and_obeys_commands() {

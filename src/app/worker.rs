@@ -548,12 +548,13 @@ impl Worker {
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
     use crate::physics::Preset;
     use crate::physics::live::LiveField;
 
-    fn small() -> Params {
+    /// The fig3 gas of 100 disks: quick, and driven to a steady state.
+    pub(in crate::app) fn small() -> Params {
         Params {
             n: 100,
             ..Preset::find("fig3").unwrap().params()
