@@ -25,7 +25,7 @@ use crate::physics::live::LiveField;
 use crate::picture::{self, ColorMode};
 use crate::render::color::Palette;
 use crate::render::headless::Readback;
-use crate::render::{DiskRenderer, Scene, View};
+use crate::render::{DiskRenderer, RenderError, Scene, View};
 
 /// How the window is started.
 #[derive(Clone, Debug)]
@@ -746,43 +746,8 @@ impl App {
                     view: &wgpu::TextureView,
                     gfx: &Graphics,
                     with_egui: bool| {
-            {
-                let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
-                    label: Some("disks"),
-                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                        view,
-                        depth_slice: None,
-                        resolve_target: None,
-                        ops: wgpu::Operations {
-                            load: wgpu::LoadOp::Clear(clear),
-                            store: wgpu::StoreOp::Store,
-                        },
-                    })],
-                    ..Default::default()
-                });
-                for (disks, _) in gfx.disks.iter().zip(drawn).filter(|(_, d)| *d) {
-                    disks.draw(&mut pass);
-                }
-            }
-            if !with_egui {
-                return;
-            }
-            let mut pass = encoder
-                .begin_render_pass(&wgpu::RenderPassDescriptor {
-                    label: Some("egui"),
-                    color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                        view,
-                        depth_slice: None,
-                        resolve_target: None,
-                        ops: wgpu::Operations {
-                            load: wgpu::LoadOp::Load,
-                            store: wgpu::StoreOp::Store,
-                        },
-                    })],
-                    ..Default::default()
-                })
-                .forget_lifetime();
-            gfx.egui.render(&mut pass, &jobs, &screen);
+            let ui = with_egui.then_some((&jobs[..], &screen));
+            encode_view(encoder, view, gfx, clear, drawn, ui);
         };
         if let Some(f) = &frame {
             let view = f
@@ -790,25 +755,9 @@ impl App {
                 .create_view(&wgpu::TextureViewDescriptor::default());
             draw(&mut encoder, &view, gfx, true);
         }
-        let offscreen = |label: &str| {
-            gfx.device.create_texture(&wgpu::TextureDescriptor {
-                label: Some(label),
-                size: wgpu::Extent3d {
-                    width: gfx.config.width,
-                    height: gfx.config.height,
-                    depth_or_array_layers: 1,
-                },
-                mip_level_count: 1,
-                sample_count: 1,
-                dimension: wgpu::TextureDimension::D2,
-                format: gfx.config.format,
-                usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-                view_formats: &[],
-            })
-        };
         let mut pending_shot = None;
         if want_shot {
-            let texture = offscreen("screenshot");
+            let texture = offscreen(gfx, "screenshot");
             let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
             draw(&mut encoder, &view, gfx, true);
             pending_shot = Some(Readback::record(&gfx.device, &mut encoder, &texture));
@@ -819,20 +768,10 @@ impl App {
             && recorder.due()
             && drawn[..self.sides.len()].iter().all(|&d| d)
         {
-            let texture = offscreen("recording");
+            let texture = offscreen(gfx, "recording");
             let view = texture.create_view(&wgpu::TextureViewDescriptor::default());
             draw(&mut encoder, &view, gfx, false);
-            let union = gfx
-                .disks
-                .iter()
-                .zip(drawn)
-                .filter(|(_, d)| *d)
-                .filter_map(|(disks, _)| disks.drawn_rect())
-                .reduce(|[ax, ay, aw, ah], [bx, by, bw, bh]| {
-                    let (x0, y0) = (ax.min(bx), ay.min(by));
-                    let (x1, y1) = ((ax + aw).max(bx + bw), (ay + ah).max(by + bh));
-                    [x0, y0, x1 - x0, y1 - y0]
-                });
+            let union = drawn_union(gfx, drawn);
             pending_frame =
                 union.map(|u| (Readback::record(&gfx.device, &mut encoder, &texture), u));
         }
@@ -845,38 +784,54 @@ impl App {
             gfx.window.pre_present_notify();
             gfx.queue.present(f);
         }
-        if let Some(readback) = pending_shot {
+        let shot = pending_shot.map(|readback| {
             let path = requests_path(&self.options, requests.screenshot);
-            match finish_screenshot(gfx, readback, &path) {
-                Ok(()) => {
-                    self.controls.message = Some(format!("screenshot saved: {}", path.display()));
-                    eprintln!("screenshot saved: {}", path.display());
-                    self.screenshot_written = Some(path);
-                }
-                Err(e) => {
-                    self.controls.message = Some(e.clone());
-                    if !requests.screenshot {
-                        self.error = Some(WindowError::Screenshot(e));
-                    }
+            finish_screenshot(gfx, readback, &path)
+        });
+        let recorded = pending_frame.map(|(readback, rect)| (readback.finish(&gfx.device), rect));
+        if let Some(done) = shot {
+            self.screenshot_saved(done, requests.screenshot);
+        }
+        if let Some((img, rect)) = recorded {
+            self.record_frame(img, rect);
+        }
+    }
+
+    /// Reports a screenshot written (or not): in the window, and for a
+    /// scripted one as the session's result.
+    fn screenshot_saved(&mut self, done: Result<PathBuf, String>, by_user: bool) {
+        match done {
+            Ok(path) => {
+                self.controls.message = Some(format!("screenshot saved: {}", path.display()));
+                eprintln!("screenshot saved: {}", path.display());
+                self.screenshot_written = Some(path);
+            }
+            Err(e) => {
+                self.controls.message = Some(e.clone());
+                if !by_user {
+                    self.error = Some(WindowError::Screenshot(e));
                 }
             }
         }
+    }
 
-        if let Some((readback, [x, y, w, h])) = pending_frame
-            && let Some(recorder) = self.recorder.as_mut()
-        {
-            match readback.finish(&gfx.device) {
-                Ok(img) => {
-                    let (w, h) = (
-                        w.min(img.width().saturating_sub(x)),
-                        h.min(img.height().saturating_sub(y)),
-                    );
-                    if w > 0 && h > 0 {
-                        recorder.push(image::imageops::crop_imm(&img, x, y, w, h).to_image());
-                    }
+    /// Adds a read-back frame, cut to the gas view `[x, y, w, h]`, to the
+    /// recording.
+    fn record_frame(&mut self, img: Result<image::RgbaImage, RenderError>, [x, y, w, h]: [u32; 4]) {
+        let Some(recorder) = self.recorder.as_mut() else {
+            return;
+        };
+        match img {
+            Ok(img) => {
+                let (w, h) = (
+                    w.min(img.width().saturating_sub(x)),
+                    h.min(img.height().saturating_sub(y)),
+                );
+                if w > 0 && h > 0 {
+                    recorder.push(image::imageops::crop_imm(&img, x, y, w, h).to_image());
                 }
-                Err(e) => self.controls.message = Some(format!("recording: {e}")),
             }
+            Err(e) => self.controls.message = Some(format!("recording: {e}")),
         }
     }
 
@@ -932,11 +887,96 @@ fn stamped(extension: &str) -> PathBuf {
     PathBuf::from(format!("granular-gas-{stamp}.{extension}"))
 }
 
-fn finish_screenshot(gfx: &Graphics, r: Readback, path: &std::path::Path) -> Result<(), String> {
+fn finish_screenshot(
+    gfx: &Graphics,
+    r: Readback,
+    path: &std::path::Path,
+) -> Result<PathBuf, String> {
     let img = r
         .finish(&gfx.device)
         .map_err(|e| format!("screenshot: {e}"))?;
-    files::write_png(path, &img.into()).map_err(|e| e.to_string())
+    files::write_png(path, &img.into()).map_err(|e| e.to_string())?;
+    Ok(path.to_path_buf())
+}
+
+/// The gas views (the sides `drawn`) on the panels' colour `clear`, then,
+/// with `ui`, egui's shapes over them, into `view`.
+fn encode_view(
+    encoder: &mut wgpu::CommandEncoder,
+    view: &wgpu::TextureView,
+    gfx: &Graphics,
+    clear: wgpu::Color,
+    drawn: [bool; 2],
+    ui: Option<(&[egui::ClippedPrimitive], &egui_wgpu::ScreenDescriptor)>,
+) {
+    {
+        let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("disks"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(clear),
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            ..Default::default()
+        });
+        for (disks, _) in gfx.disks.iter().zip(drawn).filter(|(_, d)| *d) {
+            disks.draw(&mut pass);
+        }
+    }
+    let Some((jobs, screen)) = ui else { return };
+    let mut pass = encoder
+        .begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("egui"),
+            color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                view,
+                depth_slice: None,
+                resolve_target: None,
+                ops: wgpu::Operations {
+                    load: wgpu::LoadOp::Load,
+                    store: wgpu::StoreOp::Store,
+                },
+            })],
+            ..Default::default()
+        })
+        .forget_lifetime();
+    gfx.egui.render(&mut pass, jobs, screen);
+}
+
+/// A texture of the window's size and format to draw into and read back.
+fn offscreen(gfx: &Graphics, label: &str) -> wgpu::Texture {
+    gfx.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some(label),
+        size: wgpu::Extent3d {
+            width: gfx.config.width,
+            height: gfx.config.height,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: gfx.config.format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    })
+}
+
+/// The union of the rectangles the sides `drawn` cover, pixels
+/// `[x, y, w, h]`.
+fn drawn_union(gfx: &Graphics, drawn: [bool; 2]) -> Option<[u32; 4]> {
+    gfx.disks
+        .iter()
+        .zip(drawn)
+        .filter(|(_, d)| *d)
+        .filter_map(|(disks, _)| disks.drawn_rect())
+        .reduce(|[ax, ay, aw, ah], [bx, by, bw, bh]| {
+            let (x0, y0) = (ax.min(bx), ay.min(by));
+            let (x1, y1) = ((ax + aw).max(bx + bw), (ay + ah).max(by + bh));
+            [x0, y0, x1 - x0, y1 - y0]
+        })
 }
 
 impl ApplicationHandler for App {
