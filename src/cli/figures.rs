@@ -244,7 +244,7 @@ fn unsteady_points(plans: &[FigurePlan], by_key: &HashMap<String, Vec<RunRecord>
     } else {
         format!(
             "{} of the {steady_points} steady-state points are not steady in all their runs \
-             (no value given; a higher cap, --runs K or --full, runs them longer):\n{}",
+             (no value given; --condensing-cap S, --runs K or --full run them longer):\n{}",
             lines.len(),
             lines.concat()
         )
