@@ -548,6 +548,47 @@ fn fig3_gives_alpha_where_every_run_is_steady_and_keeps_the_others_apart() {
 }
 
 #[test]
+fn fig3_gives_no_alpha_where_the_fit_ends_at_its_search_bound() {
+    // a condensed gas: 95% of the disks in a cold cluster (rms 0.05 m/s),
+    // 5% hot (4 m/s); no stretched exponential fits its peak
+    let figure = granular_gas::figures::find("fig3").unwrap();
+    let points = figure.points(Budget::uniform(6));
+    let condensed: Vec<RunRecord> = (0..6)
+        .map(|k| {
+            let mut rng = Pcg64Mcg::seed_from_u64(500 + k);
+            let (lim, bins) = (12.0, 400);
+            let mut hist = vec![0u64; bins];
+            let mut sum2 = 0.0;
+            let samples = 40_000;
+            for j in 0..samples {
+                let sd = if j % 20 == 0 { 4.0 } else { 0.05 };
+                let z: f64 = rand_distr::StandardNormal.sample(&mut rng);
+                let v = sd * z;
+                sum2 += v * v;
+                let i = ((v + lim) / (2.0 * lim) * bins as f64).floor();
+                if (0.0..bins as f64).contains(&i) {
+                    hist[i as usize] += 1;
+                }
+            }
+            RunRecord {
+                key: points[0].key(),
+                stationary: Some(true),
+                hist,
+                var_vx: Some(sum2 / samples as f64),
+                ..synthetic(1.0, 2.0, 1, 500 + k, lim)
+            }
+        })
+        .collect();
+    let reduced = reduce_records(figure, &[(&points[0], &condensed)]);
+    let t = Table::parse(&reduced.csv);
+    assert_eq!(t.cell(0, "alpha_at_bound"), "true");
+    assert_eq!(t.cell(0, "alpha"), "", "a fit at the bound is no value");
+    assert_eq!(t.cell(0, "alpha_err"), "");
+    assert_eq!(t.cell(0, "alpha_not_steady"), "");
+    assert_eq!(t.cell(0, "stationary_runs"), "6");
+}
+
+#[test]
 fn nu_scaling_fits_the_exponent_of_records_that_follow_a_power_law() {
     // T_eq = C [ν g(ν)]^x exactly, with Henderson's g written out here and
     // x = -0.7 at δ = 0, -1.9 at δ = 1, runs scattered ±1% around it:

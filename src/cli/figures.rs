@@ -27,7 +27,7 @@ pub struct FiguresArgs {
     /// N = 11025, where the condensing δ = 1 runs are not extended and are listed as not steady,
     /// and cluster-shape's coarsened states are not run: about 25 minutes on 2 cores; with
     /// K, K everywhere, each up to 10 times, the condensing δ = 1 runs at N = 11025 to 500 s and
-    /// the coarsened states with K/2 runs: --runs 8 takes 3-8 hours on 2 cores); at most 10000
+    /// the coarsened states with K/2 runs: --runs 8 takes 10-12 hours on 2 cores); at most 10000
     #[arg(long, value_name = "K", conflicts_with = "full")]
     runs: Option<usize>,
     /// The paper's statistics: 1000 runs per point at N = 1089, 200 at N = 11025

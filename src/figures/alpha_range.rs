@@ -151,10 +151,17 @@ impl Figure for AlphaRange {
             // The paper's value is the dashed line in the unweighted
             // colour, one legend entry per panel for all (the legends fit
             // the gaps).
-            s.push(Series::data(format!("{name}: unweighted"), u, eu, c));
-            s.push(
-                Series::data(format!("{name}: count-weighted"), w, ew, cw).shape(Marker::Square),
-            );
+            // a weighting whose every fit ends at the search's bound has
+            // no point to draw: its legend entry says so
+            let label = |weighting: &str, pts: &[(f64, f64)]| {
+                if pts.is_empty() {
+                    format!("{name}: {weighting}: at the bound of α's search everywhere, not drawn")
+                } else {
+                    format!("{name}: {weighting}")
+                }
+            };
+            s.push(Series::data(label("unweighted", &u), u, eu, c));
+            s.push(Series::data(label("count-weighted", &w), w, ew, cw).shape(Marker::Square));
             s.push(Series::dashed(
                 "",
                 vec![(V_MAX[0], paper.0), (RANGE, paper.0)],

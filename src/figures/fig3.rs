@@ -99,7 +99,7 @@ pub(super) fn alpha_curves(
     x: impl Fn(&Params) -> f64,
 ) -> (String, serde_json::Value, Vec<Series>) {
     let mut csv = String::from(
-        "label,n,r,delta,runs,stationary_runs,alpha,alpha_err,alpha_not_steady,f0,b,f0_b_unit_free,f0_b_unit_free_err,kurtosis,bins_fitted,t_end_s,transient_s\n",
+        "label,n,r,delta,runs,stationary_runs,alpha,alpha_err,alpha_not_steady,f0,b,f0_b_unit_free,f0_b_unit_free_err,kurtosis,bins_fitted,t_end_s,transient_s,alpha_at_bound\n",
     );
     let mut pts_json = Vec::new();
     let mut by_n = Curves::new();
@@ -110,10 +110,14 @@ pub(super) fn alpha_curves(
         };
         let prm = &p.params;
         let st = Steadiness::of(records);
-        // α is a value only where every run passed its stationarity test;
-        // else its fit stands in a column of its own (drawn graded, with no
-        // error bar)
-        let (value, err, unsteady) = if st.all_steady() {
+        // α is a value only where every run passed its stationarity test
+        // and the fit ended inside its search range; an unsteady point's
+        // fit stands in a column of its own (drawn graded, with no error
+        // bar), a fit at the edge of the range is none (not drawn)
+        let bound = at_search_bound(a.alpha.0);
+        let (value, err, unsteady) = if bound {
+            (String::new(), String::new(), String::new())
+        } else if st.all_steady() {
             (a.alpha.0.to_string(), a.alpha.1.to_string(), String::new())
         } else {
             (String::new(), String::new(), a.alpha.0.to_string())
@@ -121,7 +125,7 @@ pub(super) fn alpha_curves(
         // The label holds commas ("N=1089,r=0.9"): quoted.
         let _ = writeln!(
             csv,
-            "\"{}\",{},{},{},{},{},{value},{err},{unsteady},{},{},{},{},{},{},{},{}",
+            "\"{}\",{},{},{},{},{},{value},{err},{unsteady},{},{},{},{},{},{},{},{},{bound}",
             p.label,
             prm.n,
             prm.r,
@@ -139,15 +143,16 @@ pub(super) fn alpha_curves(
         );
         pts_json.push(json!({
             "label": p.label, "n": prm.n, "r": prm.r, "delta": prm.delta, "runs": records.len(),
-            "alpha": st.all_steady().then(|| paper_style(a.alpha.0, a.alpha.1)),
-            "alpha_not_steady": (!st.all_steady()).then_some(a.alpha.0),
+            "alpha": (st.all_steady() && !bound).then(|| paper_style(a.alpha.0, a.alpha.1)),
+            "alpha_not_steady": (!st.all_steady() && !bound).then_some(a.alpha.0),
+            "alpha_at_bound": bound,
             "f0_b_unit_free": paper_style(a.unit_free.0, a.unit_free.1),
             "fit": a.fit, "kurtosis": a.kurtosis, "steadiness": st,
             "prediction_large_velocity": (3.0 - 2.0 * prm.delta) / 2.0,
         }));
         // a fit that ends at the edge of its search range found no α: not
-        // drawn, said in the legend (the CSV keeps the edge value)
-        if at_search_bound(a.alpha.0) {
+        // drawn, said in the legend (the JSON's fit keeps the edge value)
+        if bound {
             at_bound.push(prm.n, x(prm));
             continue;
         }
