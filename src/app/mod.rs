@@ -3,9 +3,11 @@
 //! the simulation thread.
 
 pub mod gas_view;
+pub mod graphics;
 pub mod mailbox;
 pub mod plots;
 pub mod recorder;
+pub mod session;
 pub mod simulation_thread;
 pub mod snapshot;
 pub mod ui;
