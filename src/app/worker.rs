@@ -405,7 +405,7 @@ impl Worker {
     /// The window's distribution of `v_x` over its rms in the declared
     /// method's layout, and its fit: the run's `alpha`.
     fn make_distribution(&self) -> Option<VelocityDistribution> {
-        let (h, moments) = self.window.velocities()?;
+        let (h, moments, window) = self.window.velocities()?;
         let counts = match self.window.scaled() {
             // a cooling gas: each instant over its own rms
             Some(scaled) => scaled.counts().iter().map(|&c| c as f64).collect(),
@@ -413,15 +413,12 @@ impl Worker {
         };
         let total: f64 = counts.iter().sum();
         let fit = DECLARED.fit_layout(&layout_centers(), &counts);
-        let dt = resolved(&self.params).sample_interval();
-        let groups = h.total() / self.params.n.max(1) as u64;
-        let end = self.window.last_sampled()?;
         Some(VelocityDistribution {
             centers: layout_centers(),
             density: counts.iter().map(|c| c / (total * LAYOUT_BIN)).collect(),
             counts,
             samples: h.total(),
-            window: [end - groups as f64 * dt, end],
+            window,
             per_instant: self.window.scaled().is_some(),
             fit,
         })

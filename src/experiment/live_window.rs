@@ -2,16 +2,17 @@
 //! window's gas), measured as a run measures its own ([`super::run`]): the
 //! interval-averaged temperature and the `v_x` of every disk at the run's
 //! sample instants `k·dt`, from the first instant after the transient on,
-//! tested for stationarity and fitted by the declared method. Its numbers
-//! depend on simulated time only, never on how the gas was advanced
-//! between instants: a gas measured here up to an instant gives, bit for
-//! bit, the temperature, verdict and α of `run` with the same parameters,
+//! tested for stationarity, its transient cut as the run cuts it (the
+//! declared fit of what is left, `report::layout_counts`, is the run's α).
+//! Its numbers depend on simulated time only, never on how the gas was
+//! advanced between instants: a gas measured here up to an instant gives,
+//! bit for bit, the temperature, verdict and histogram of `run` with the
+//! same parameters,
 //! `--sample dt`, `--transient` and `--t-end` at that instant. A gas
 //! without a steady state (cooling, undriven) also keeps its scaled
 //! distribution, each instant's `v_x` over that instant's rms.
 
 use super::dynamics::Dynamics;
-use super::report::AlphaSummary;
 use super::run::{HISTOGRAM_BINS, HISTOGRAM_HALF_WIDTH};
 use crate::analysis::alpha_method::{LAYOUT_BINS, LAYOUT_RANGE};
 use crate::analysis::histogram::{Histogram, Moments, SegmentedHistogram};
@@ -139,13 +140,16 @@ impl<D: Dynamics> LiveWindow<D> {
     }
 
     /// The window's `v_x` after the transient its test found (all of it
-    /// where there is no verdict), as the run keeps it: histogram (m/s) and
-    /// moments.
-    pub fn velocities(&self) -> Option<(Histogram, Moments)> {
+    /// where there is no verdict), as the run keeps it: histogram (m/s),
+    /// moments, and the times they cover, s (from the start of the first
+    /// sample interval they hold to the last instant sampled).
+    pub fn velocities(&self) -> Option<(Histogram, Moments, [f64; 2])> {
         let v = self.velocities.as_ref()?;
-        v.since(self.verdict().map_or(0, |e| e.transient_samples))
-            .or_else(|| v.since(0))
-            .map(|(h, m, _)| (h, m))
+        let (h, m, first) = v
+            .since(self.verdict().map_or(0, |e| e.transient_samples))
+            .or_else(|| v.since(0))?;
+        let end = self.last_sampled()?;
+        Some((h, m, [self.opens_at + first as f64 * self.dt, end]))
     }
 
     /// Without a steady state, the distribution of `v_x` over the rms of
@@ -155,12 +159,5 @@ impl<D: Dynamics> LiveWindow<D> {
     /// [`LiveWindow::velocities`]).
     pub fn scaled(&self) -> Option<&Histogram> {
         self.scaled.as_ref().filter(|h| h.total() > 0)
-    }
-
-    /// The declared fit of the window's distribution of `v_x` (the run's
-    /// `alpha`).
-    pub fn alpha(&self) -> Option<AlphaSummary> {
-        let (h, m) = self.velocities()?;
-        AlphaSummary::of(&h, m.summary()?.variance)
     }
 }
