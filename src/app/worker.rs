@@ -65,8 +65,6 @@ pub struct Worker {
     /// The steady-state window since the last change, sampled at the
     /// run's instants.
     window: LiveWindow<Simulation>,
-    /// Its stationarity test, and the samples it was made with.
-    verdict: (usize, Option<Stationarity>),
     rate_clock: (Instant, u64, f64),
     /// Tallies at switch-on (the counters shown start there).
     on: crate::physics::Tallies,
@@ -111,7 +109,6 @@ impl Worker {
             hexatic: HexaticOrder::default(),
             change: [0.0, 0.0],
             window: LiveWindow::new(&resolved(&params), 0.0),
-            verdict: (0, None),
             rate_clock: (Instant::now(), 0, 0.0),
             on: crate::physics::Tallies::default(),
             collisions_per_s: 0.0,
@@ -193,7 +190,6 @@ impl Worker {
     /// last change.
     fn reset_distribution(&mut self) {
         self.window = LiveWindow::new(&resolved(&self.params), self.change[0]);
-        self.verdict = (0, None);
         self.distribution = None;
     }
 
@@ -373,13 +369,9 @@ impl Worker {
     }
 
     /// The stationarity test of the steady-state window since the last
-    /// change (remade only when it has new samples).
-    fn steady_since_change(&mut self) -> Option<Stationarity> {
-        let samples = self.window.samples();
-        if self.verdict.0 != samples {
-            self.verdict = (samples, self.window.verdict());
-        }
-        self.verdict.1
+    /// change.
+    fn steady_since_change(&self) -> Option<Stationarity> {
+        self.window.verdict()
     }
 
     /// Makes the next snapshot's velocity distribution and fit afresh

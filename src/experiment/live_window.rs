@@ -12,6 +12,8 @@
 //! without a steady state (cooling, undriven) also keeps its scaled
 //! distribution, each instant's `v_x` over that instant's rms.
 
+use std::cell::Cell;
+
 use super::dynamics::Dynamics;
 use super::run::{HISTOGRAM_BINS, HISTOGRAM_HALF_WIDTH};
 use crate::analysis::alpha_method::{LAYOUT_BINS, LAYOUT_RANGE};
@@ -38,6 +40,8 @@ pub struct LiveWindow<D: Dynamics> {
     last: Option<(D::Tallies, f64)>,
     /// Interval temperatures of the window's samples.
     steady: Vec<f64>,
+    /// Their stationarity test and the samples it was made with.
+    verdict: Cell<Option<(usize, Option<Stationarity>)>>,
     /// The window's `v_x`, one group per sample, m/s.
     velocities: Option<SegmentedHistogram>,
     /// Without a steady state (a cooling gas): `v_x` over the rms of its
@@ -67,6 +71,7 @@ impl<D: Dynamics> LiveWindow<D> {
             stationary_kind: params.is_stationary(),
             last: None,
             steady: Vec::new(),
+            verdict: Cell::new(None),
             velocities: None,
             scaled: (!params.is_stationary())
                 .then(|| Histogram::new(-LAYOUT_RANGE, LAYOUT_RANGE, LAYOUT_BINS)),
@@ -132,11 +137,20 @@ impl<D: Dynamics> LiveWindow<D> {
 
     /// The stationarity test of the window's interval temperatures (the
     /// run's); `None` without a steady state or with too few samples.
+    /// Made once per number of samples (the window's plot and its status
+    /// line both ask for it).
     pub fn verdict(&self) -> Option<Stationarity> {
         if !self.stationary_kind {
             return None;
         }
-        stationarity(&self.steady)
+        match self.verdict.get() {
+            Some((n, v)) if n == self.steady.len() => v,
+            _ => {
+                let v = stationarity(&self.steady);
+                self.verdict.set(Some((self.steady.len(), v)));
+                v
+            }
+        }
     }
 
     /// The window's `v_x` after the transient its test found (all of it
