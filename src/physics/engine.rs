@@ -57,6 +57,8 @@
 use rand_pcg::Pcg64Mcg;
 use thiserror::Error;
 
+pub use events_seen::{EventKind, EventRecord, EventSink};
+
 use super::cells::CellGrid;
 use super::contact::{collide, select, tc_model_is_elastic};
 use super::disk::{Disk, Geometry};
@@ -277,6 +279,16 @@ impl Simulation {
     /// Processes every event up to and including time `t_stop` (s) and sets
     /// the clock to `t_stop`.
     pub fn advance_to(&mut self, t_stop: f64) -> Result<(), EngineError> {
+        self.advance_observed(t_stop, &mut ())
+    }
+
+    /// [`Simulation::advance_to`], telling `sink` of every event processed
+    /// (the same events: observing changes nothing).
+    pub fn advance_observed<S: EventSink>(
+        &mut self,
+        t_stop: f64,
+        sink: &mut S,
+    ) -> Result<(), EngineError> {
         if let Some(d) = self.driving
             && d.delta >= 1.5
             && !self.unstable_driving_allowed
@@ -301,6 +313,16 @@ impl Simulation {
                     break;
                 }
                 self.kick(self.next_kick)?;
+                if S::WANTS_RECORDS {
+                    sink.event(&EventRecord {
+                        time: self.time,
+                        kind: EventKind::Kick,
+                        disk: u32::MAX,
+                        partner: u32::MAX,
+                        cell: [0; 2],
+                        other_cell: [0; 2],
+                    });
+                }
             } else {
                 // No event ever (every disk at rest, no driving): even
                 // `t_stop = ∞` is reached without one.
@@ -309,7 +331,7 @@ impl Simulation {
                 }
                 self.time = t_event;
                 self.queue.count_event();
-                self.disk_event(i, t_event);
+                self.disk_event(i, t_event, sink);
                 self.watch_for_collapse()?;
                 if self.tallies.counts.collisions >= self.reorder_at {
                     self.reorder();
@@ -326,21 +348,35 @@ impl Simulation {
     /// `t_event`: its collision if that is the time it was queued at (the
     /// earlier of collision and crossing), else its cell crossing.
     #[inline]
-    fn disk_event(&mut self, i: usize, t_event: f64) {
+    fn disk_event<S: EventSink>(&mut self, i: usize, t_event: f64, sink: &mut S) {
         let p = self.queue.payload(i);
+        let cell = self.disks[i].cell;
         // (a prediction always has a partner; only a state read from a
         // forged file could queue one without, and it is no collision)
-        if p.collision == t_event && p.partner != u32::MAX {
+        let (kind, j) = if p.collision == t_event && p.partner != u32::MAX {
             let j = p.partner as usize;
             if self.disks[j].events == p.partner_events {
                 self.collision(i, j);
+                (EventKind::Collision, j)
             } else {
                 self.tallies.counts.stale += 1;
                 self.sync(i);
                 self.predict(i, u32::MAX);
+                (EventKind::Stale, i)
             }
         } else {
             self.cell_crossing(i, p);
+            (EventKind::CellCrossing, i)
+        };
+        if S::WANTS_RECORDS {
+            sink.event(&EventRecord {
+                time: t_event,
+                kind,
+                disk: self.identity[i],
+                partner: self.identity[j],
+                cell,
+                other_cell: self.disks[j].cell,
+            });
         }
     }
 
@@ -705,6 +741,7 @@ fn prefetch<T>(p: *const T) {
 
 mod build;
 mod check;
+mod events_seen;
 pub use check::OVERLAP_TOLERANCE;
 mod observe;
 #[cfg(test)]

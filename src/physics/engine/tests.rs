@@ -315,3 +315,49 @@ fn kicks_go_by_identity_so_a_reordered_driven_gas_draws_the_same_kicks() {
         "each disk got the same kick"
     );
 }
+
+#[test]
+fn an_observed_run_is_the_run_and_its_records_are_its_events() {
+    let (g, pos, vel) = lattice_gas(20, 13);
+    let mut plain = Simulation::with_seed(g, &pos, &vel, 9);
+    plain.set_restitution(0.9);
+    plain.set_driving(Some(Driving {
+        delta: 1.0,
+        kick_std: 0.05,
+        v_r: 1.0,
+        v_floor: 0.0,
+        period: 0.5,
+    }));
+    let mut seen = plain.clone();
+    plain.advance_to(40.0).unwrap();
+    let mut records: Vec<EventRecord> = Vec::new();
+    seen.advance_observed(40.0, &mut records).unwrap();
+    assert_eq!(plain.state(), seen.state(), "observing changed the run");
+    let count = |k: EventKind| records.iter().filter(|r| r.kind == k).count() as u64;
+    let c = seen.tallies().counts;
+    assert!(c.collisions > 1000 && c.kicks == 80, "{c:?}");
+    assert_eq!(count(EventKind::Collision), c.collisions);
+    assert_eq!(count(EventKind::CellCrossing), c.cell_crossings);
+    assert_eq!(count(EventKind::Stale), c.stale);
+    assert_eq!(count(EventKind::Kick), c.kicks);
+    assert!(
+        records.windows(2).all(|w| w[0].time <= w[1].time),
+        "out of time order"
+    );
+    // a collision's two disks are in neighbouring cells (periodic), and a
+    // crossing enters a cell next to the one it leaves
+    let k = seen.cells_per_side() as u16;
+    let near = |a: u16, b: u16| {
+        let d = a.abs_diff(b);
+        d <= 1 || d + 1 == k
+    };
+    for r in records.iter().filter(|r| r.kind != EventKind::Kick) {
+        assert!(
+            near(r.cell[0], r.other_cell[0]) && near(r.cell[1], r.other_cell[1]),
+            "{r:?}"
+        );
+        if r.kind == EventKind::CellCrossing {
+            assert_ne!(r.cell, r.other_cell, "{r:?}");
+        }
+    }
+}
