@@ -217,6 +217,45 @@ fn steady_temperature_tends_to_mean_field_as_r_tends_to_one() {
 }
 
 #[test]
+fn near_r_one_the_steady_temperature_scales_with_density_as_eq_4() {
+    // Eq. (4): T_mf ∝ [ν g(ν)]^(−2/(3−2δ)), −2/3 at δ = 0, with g(ν)
+    // Henderson's contact value. At r = 0.9 the simulated exponent is
+    // −0.653(2) (docs/figures/nu-scaling): T_eq/T_mf grows from 1.009 at
+    // ν = 0.05 to 1.065 at 0.5, the velocity correlations the mean field
+    // leaves out growing with density. As r → 1 they vanish, and the
+    // exponent must be the mean field's: here within 0.01 over ν = 0.05-0.5,
+    // where νg(ν) changes 29-fold (four runs of 12 s per ν: −0.6625(18);
+    // the same test at r = 0.9 gives −0.6528 and fails).
+    let base = Params {
+        r: 0.99,
+        t_c: 1e-7,
+        t_end: 12.0,
+        ..preset("homogeneous")
+    };
+    let points: Vec<(f64, f64, f64)> = [0.05, 0.2, 0.5]
+        .iter()
+        .map(|&nu| {
+            let p = Params { nu, ..base.clone() };
+            let (q, e) = ratio_over_seeds(&p, 1..5);
+            ((nu * henderson(nu)).ln(), q.ln(), e / q)
+        })
+        .collect();
+    // least-squares slope of ln(T_eq/T_mf) against ln(ν g(ν))
+    let k = points.len() as f64;
+    let (mx, my) = (
+        points.iter().map(|p| p.0).sum::<f64>() / k,
+        points.iter().map(|p| p.1).sum::<f64>() / k,
+    );
+    let slope = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>()
+        / points.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>();
+    let exponent = -2.0 / 3.0 + slope;
+    assert!(
+        slope.abs() < 0.01,
+        "exponent {exponent} against Eq. 4's -2/3 (ln ratios and errors: {points:?})"
+    );
+}
+
+#[test]
 fn relaxation_at_delta_one_has_rate_half_h_dr_for_every_r() {
     // Eq. (3) at delta = 1: d sqrt(T)/dt = (H/2) sqrt(T) (1 - sqrt(T/T_mf)),
     // a logistic law, so y = T^(-1/2) relaxes as y_eq - y ∝ exp(-H t / 2)
