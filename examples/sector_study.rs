@@ -5,16 +5,16 @@
 //! The box's cells are cut into `m × m` sectors. In a window of simulated
 //! time each sector processes, in time order, the events of the disks in its
 //! own cells and in a halo of `h` cells around them (the halo's events are
-//! computed twice, by the owner and by the neighbour), and what lies beyond
-//! the halo it takes from the other sectors' results: in the first pass of a
-//! window as it was at the window's start, in pass p as its owner computed
-//! it in pass p − 1. Passes repeat until nothing a sector read has changed;
+//! computed by the owner and by each neighbour whose halo holds them), and
+//! what lies beyond the halo it takes from the other sectors' results: in
+//! the first pass of a window as it was at the window's start, in pass p as
+//! its owner computed it in pass p − 1. Passes repeat until nothing a sector read has changed;
 //! then every sector's result is the sequential engine's, bit for bit.
 //!
 //! Each event reads the 3 × 3 cells around each of its disks' cells (a
 //! crossing: around the cell left and the cell entered) and writes the cells
 //! of its disks. Within a window, the level of an event in a sector is the
-//! largest level of the last writes to the cells it reads, where a write the
+//! largest level of the window's writes to the cells it reads, where a write the
 //! sector did not compute counts its owner's level plus one (it arrives one
 //! pass later); a sector's own events are final after as many passes as
 //! their largest level. Reading cells, not disks, makes the levels an upper
@@ -22,11 +22,12 @@
 //! whole window, or (with snapshots within the window) pass p re-runs from
 //! the sector's first own event of level p or more.
 //!
-//! Beside each, the floor of its cost per collision: the work times the
-//! sequential engine's cost in a gas of the sector's size with its halo (in
-//! cache), plus one reload of the sector's data per window, over the cost at
-//! N = 1089 (all measured in this process). Histories, comparisons and
-//! snapshots come on top.
+//! Beside each, the floor of its cost per collision: the work (re-runs from
+//! the first change) times the sequential engine's cost in a gas of the
+//! sector's size with its halo, plus one reload of the sector's data per
+//! window, over the cost at N = 1089 (all measured in this process).
+//! Histories, comparisons and snapshots come on top. Passes are given as
+//! the mean over sectors and windows and the largest anywhere.
 //!
 //! ```sh
 //! cargo run --release --example sector_study -- --n 102400 --sectors 5 --halo 0,2,4,8
@@ -242,6 +243,11 @@ fn study(events: &[Event], k: usize, m: usize, h: usize, per_window: f64) -> Out
         (x * m / k) * m + y * m / k
     };
     // The sectors whose own cells or halo hold each cell.
+    assert!(
+        k / m >= h,
+        "sectors of {} cells are narrower than a halo of {h}",
+        k / m
+    );
     let h = h as i64;
     let computers: Vec<Vec<usize>> = (0..k * k)
         .map(|q| {
@@ -314,6 +320,9 @@ fn study(events: &[Event], k: usize, m: usize, h: usize, per_window: f64) -> Out
                 if sector_of(q) != owner {
                     cross += 1;
                 }
+                // the cell's other disks keep their writes: a cell's level
+                // in a sector is the largest of the window's writes to it
+                let earlier = &written[q];
                 let v = computers[q]
                     .iter()
                     .map(|&s| {
@@ -321,7 +330,13 @@ fn study(events: &[Event], k: usize, m: usize, h: usize, per_window: f64) -> Out
                             .iter()
                             .find(|(c, _)| *c == s)
                             .map_or(own + 1, |&(_, l)| l);
-                        (s, l)
+                        let before = match earlier {
+                            (ww, old) if *ww == w => {
+                                old.iter().find(|(c, _)| *c == s).map_or(0, |&(_, l)| l)
+                            }
+                            _ => 0,
+                        };
+                        (s, l.max(before))
                     })
                     .collect();
                 written[q] = (w, v);

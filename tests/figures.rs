@@ -522,6 +522,13 @@ fn fig2_tabulates_the_mean_ratio_of_steady_points_and_no_value_for_the_others() 
     assert_eq!(t.cell(1, "stationary_runs"), "5");
     assert_eq!(t.cell(1, "capped_runs"), "3");
     assert_eq!(t.cell(1, "t_end_max_s"), "200");
+    // the mean of its windows stands apart, as no value
+    assert!((t.number(1, "t_ratio_not_steady") - 1.2).abs() < 1e-12);
+    assert_eq!(
+        t.cell(0, "t_ratio_not_steady"),
+        "",
+        "a steady point's value is t_ratio"
+    );
 }
 
 #[test]

@@ -220,12 +220,15 @@ fn steady_temperature_tends_to_mean_field_as_r_tends_to_one() {
 fn near_r_one_the_steady_temperature_scales_with_density_as_eq_4() {
     // Eq. (4): T_mf ∝ [ν g(ν)]^(−2/(3−2δ)), −2/3 at δ = 0, with g(ν)
     // Henderson's contact value. At r = 0.9 the simulated exponent is
-    // −0.653(2) (docs/figures/nu-scaling): T_eq/T_mf grows from 1.009 at
-    // ν = 0.05 to 1.065 at 0.5, the velocity correlations the mean field
-    // leaves out growing with density. As r → 1 they vanish, and the
-    // exponent must be the mean field's: here within 0.01 over ν = 0.05-0.5,
-    // where νg(ν) changes 29-fold (four runs of 12 s per ν: −0.6625(18);
-    // the same test at r = 0.9 gives −0.6528 and fails).
+    // −0.653(2) (docs/figures/nu-scaling, t_c = 1e-5 s): T_eq/T_mf grows
+    // from 1.009 at ν = 0.05 to 1.065 at 0.5, the effects the mean field
+    // leaves out (velocity correlations, non-Gaussian velocities) growing
+    // with density. They come with the dissipation, and as r → 1 the
+    // exponent must approach the mean field's, up to the accuracy of
+    // Henderson's g(ν): here within 0.01 over ν = 0.05-0.5, where νg(ν)
+    // changes 29-fold (four runs of 12 s per ν; it prints the exponent and
+    // its error, −0.6625(18); the same test at r = 0.9 gives −0.6528 and
+    // fails).
     let base = Params {
         r: 0.99,
         t_c: 1e-7,
@@ -249,6 +252,15 @@ fn near_r_one_the_steady_temperature_scales_with_density_as_eq_4() {
     let slope = points.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum::<f64>()
         / points.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>();
     let exponent = -2.0 / 3.0 + slope;
+    // its error from the points' standard errors
+    let sxx = points.iter().map(|p| (p.0 - mx).powi(2)).sum::<f64>();
+    let error = points
+        .iter()
+        .map(|p| ((p.0 - mx) * p.2).powi(2))
+        .sum::<f64>()
+        .sqrt()
+        / sxx;
+    println!("r = 0.99, delta = 0: exponent {exponent:.4} ± {error:.4} against Eq. 4's -2/3");
     assert!(
         slope.abs() < 0.01,
         "exponent {exponent} against Eq. 4's -2/3 (ln ratios and errors: {points:?})"

@@ -110,6 +110,8 @@ pub struct Steadiness {
     pub transient_s: f64,
     /// Mean integrated autocorrelation time of T in the windows, s.
     pub tau_int_s: f64,
+    /// Wall time of the point's runs, the sum over them (one core each), s.
+    pub wall_s: f64,
 }
 
 impl Steadiness {
@@ -134,6 +136,7 @@ impl Steadiness {
                 .fold(f64::NAN, f64::max),
             transient_s: mean(&|r| r.transient_s),
             tau_int_s: mean(&|r| r.tau_int_s),
+            wall_s: records.iter().map(|r| r.wall_s).sum(),
         }
     }
 

@@ -77,7 +77,7 @@ impl Figure for Fig2 {
 
     fn reduce(&self, runs: &[(&Point, Vec<&RunRecord>)]) -> Result<Reduced, String> {
         let mut csv = String::from(
-            "n,delta,r,runs,stationary_runs,capped_runs,t_ratio,t_ratio_err,\
+            "n,delta,r,runs,stationary_runs,capped_runs,t_ratio,t_ratio_err,t_ratio_not_steady,\
              t_ratio_maxwellian_closure,t_end_s,t_end_max_s,transient_s,tau_int_s\n",
         );
         let mut by_delta = Curves::new();
@@ -88,15 +88,16 @@ impl Figure for Fig2 {
             let st = Steadiness::of(records);
             let closure = maxwellian_closure(delta);
             // a value only where every run passed its test; else the point
-            // is tabulated and drawn as not steady
-            let (value, err) = if st.all_steady() {
-                (m.to_string(), e.to_string())
+            // is tabulated and drawn as not steady, at the mean of its
+            // runs' windows (which is no value)
+            let (value, err, not_steady) = if st.all_steady() {
+                (m.to_string(), e.to_string(), String::new())
             } else {
-                (String::new(), String::new())
+                (String::new(), String::new(), m.to_string())
             };
             let _ = writeln!(
                 csv,
-                "{n},{delta},{r},{},{},{},{value},{err},{closure},{},{},{},{}",
+                "{n},{delta},{r},{},{},{},{value},{err},{not_steady},{closure},{},{},{},{}",
                 st.runs,
                 st.stationary_runs,
                 st.capped_runs,
@@ -107,6 +108,7 @@ impl Figure for Fig2 {
             );
             points_json.push(json!({"n": n, "delta": delta, "r": r,
                 "t_ratio": st.all_steady().then_some(m), "t_ratio_err": st.all_steady().then_some(e),
+                "t_ratio_not_steady": (!st.all_steady()).then_some(m),
                 "steadiness": st}));
             let grade = Fill::grade(st.stationary_runs, st.runs);
             let e = if st.all_steady() { e } else { 0.0 };

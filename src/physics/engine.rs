@@ -350,7 +350,11 @@ impl Simulation {
     #[inline]
     fn disk_event<S: EventSink>(&mut self, i: usize, t_event: f64, sink: &mut S) {
         let p = self.queue.payload(i);
-        let cell = self.disks[i].cell;
+        let cell = if S::WANTS_RECORDS {
+            self.disks[i].cell
+        } else {
+            [0; 2]
+        };
         // (a prediction always has a partner; only a state read from a
         // forged file could queue one without, and it is no collision)
         let (kind, j) = if p.collision == t_event && p.partner != u32::MAX {

@@ -351,13 +351,31 @@ fn an_observed_run_is_the_run_and_its_records_are_its_events() {
         let d = a.abs_diff(b);
         d <= 1 || d + 1 == k
     };
+    // and each disk is next seen in the cell its last record left it in
+    let mut cell_of = std::collections::HashMap::new();
     for r in records.iter().filter(|r| r.kind != EventKind::Kick) {
         assert!(
             near(r.cell[0], r.other_cell[0]) && near(r.cell[1], r.other_cell[1]),
             "{r:?}"
         );
+        let collision = r.kind == EventKind::Collision;
         if r.kind == EventKind::CellCrossing {
             assert_ne!(r.cell, r.other_cell, "{r:?}");
+        } else if !collision {
+            assert_eq!((r.partner, r.other_cell), (r.disk, r.cell), "{r:?}");
         }
+        assert_eq!(*cell_of.get(&r.disk).unwrap_or(&r.cell), r.cell, "{r:?}");
+        if collision {
+            assert_ne!(r.partner, r.disk, "{r:?}");
+            let partner = *cell_of.get(&r.partner).unwrap_or(&r.other_cell);
+            assert_eq!(partner, r.other_cell, "{r:?}");
+            cell_of.insert(r.partner, r.other_cell);
+        }
+        let after = if r.kind == EventKind::CellCrossing {
+            r.other_cell
+        } else {
+            r.cell
+        };
+        cell_of.insert(r.disk, after);
     }
 }
