@@ -24,10 +24,11 @@
 //!   predict everything again with a half stencil (each pair once).
 //! - **Locality**: in gases of [`REORDER_MIN_DISKS`] disks or more, every
 //!   [`REORDER_COLLISIONS_PER_DISK`] collisions per disk the disks are
-//!   stored again in the order of their cells, row by row, so that the
+//!   stored again in the order of their cells (the Z curve), so that the
 //!   disks one event reads lie together in memory whatever the gas did
-//!   since (a disk keeps its identity: outputs, and the kicks' random
-//!   numbers, go by identity, not by storage place).
+//!   since: a permutation of the disks and their queue entries that
+//!   changes no number of the run (a disk keeps its identity: outputs, and
+//!   the kicks' random numbers, go by identity, not by storage place).
 //! - **Memory**: a disk is one 64-byte cache line; the loop prefetches the
 //!   disks whose events come next, and their partners; coin-toss decisions
 //!   (which candidate is earliest, which wall comes first, which axis a
@@ -545,45 +546,6 @@ impl Simulation {
         Ok(())
     }
 
-    /// Stores the disks again in the order of their cells (row by row, each
-    /// cell's members in slot order), so that the disks an event reads lie
-    /// together in memory, and predicts everything afresh under the new
-    /// numbers. Nothing physical changes; predictions made again at the
-    /// present can differ from the old ones by round-off.
-    fn reorder(&mut self) {
-        let n = self.disks.len();
-        self.reorder_at = self.tallies.counts.collisions + REORDER_COLLISIONS_PER_DISK * n as u64;
-        self.sync_all();
-        let order = self.cells.renumber();
-        debug_assert_eq!(order.len(), n);
-        // in place, cycle by cycle (no second copy of the disks at 10⁶)
-        let mut done = vec![false; n];
-        for start in 0..n {
-            if done[start] {
-                continue;
-            }
-            let (disk, id) = (self.disks[start], self.identity[start]);
-            let mut k = start;
-            loop {
-                done[k] = true;
-                let from = order[k] as usize;
-                if from == start {
-                    self.disks[k] = disk;
-                    self.identity[k] = id;
-                    break;
-                }
-                self.disks[k] = self.disks[from];
-                self.identity[k] = self.identity[from];
-                k = from;
-            }
-        }
-        for (place, &id) in self.identity.iter().enumerate() {
-            self.storage[id as usize] = place as u32;
-        }
-        self.tallies.counts.reorders += 1;
-        self.predict_all();
-    }
-
     // ----- predictions -------------------------------------------------------
 
     /// Brings disk `i` to the present.
@@ -746,6 +708,7 @@ fn prefetch<T>(p: *const T) {
 mod build;
 mod check;
 mod events_seen;
+mod storage_order;
 pub use check::OVERLAP_TOLERANCE;
 mod observe;
 #[cfg(test)]

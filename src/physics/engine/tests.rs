@@ -242,7 +242,7 @@ fn lattice_gas(n_side: usize, seed: u64) -> (Geometry, Vec<[f64; 2]>, Vec<[f64; 
 }
 
 #[test]
-fn storing_the_disks_in_cell_order_changes_no_disk_and_the_physics_only_at_round_off() {
+fn storing_the_disks_in_cell_order_changes_nothing_of_the_run_bit_for_bit() {
     let (g, pos, vel) = lattice_gas(30, 7);
     let mut a = Simulation::with_seed(g, &pos, &vel, 3);
     a.set_restitution(0.8);
@@ -272,22 +272,31 @@ fn storing_the_disks_in_cell_order_changes_no_disk_and_the_physics_only_at_round
     for (place, &id) in b.identities().iter().enumerate() {
         assert_eq!(b.storage_places()[id as usize] as usize, place);
     }
-    // the same events and, over a collision or two per disk, the same
-    // positions up to round-off
+    // the same events, the same round-off: over a collision or two per
+    // disk the two runs are one
     let t = a.time() + 0.5;
     a.advance_to(t).unwrap();
     b.advance_to(t).unwrap();
     let (ca, cb) = (a.tallies().counts, b.tallies().counts);
-    assert_eq!(ca.collisions, cb.collisions);
     assert!(ca.collisions > 1000, "{ca:?}");
-    let worst = a
-        .positions()
-        .iter()
-        .zip(b.positions())
-        .map(|(p, q)| (p[0] - q[0]).abs().max((p[1] - q[1]).abs()))
-        .fold(0.0, f64::max);
-    assert!(worst < 1e-9, "positions differ by {worst} m");
-    assert!((a.kinetic_energy() - b.kinetic_energy()).abs() < 1e-12 * a.kinetic_energy());
+    assert_eq!(
+        EventCounts {
+            reorders: ca.reorders,
+            ..cb
+        },
+        ca
+    );
+    assert_eq!(a.state(), b.state());
+    for id in 0..a.len() {
+        let (da, db) = (
+            &a.disks()[a.storage_places()[id] as usize],
+            &b.disks()[b.storage_places()[id] as usize],
+        );
+        assert_eq!(
+            (da.pos, da.vel, da.t, da.events),
+            (db.pos, db.vel, db.t, db.events)
+        );
+    }
 }
 
 #[test]
