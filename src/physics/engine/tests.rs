@@ -252,6 +252,7 @@ fn storing_the_disks_in_cell_order_changes_nothing_of_the_run_bit_for_bit() {
     let (p0, v0) = (b.positions(), b.velocities());
     b.reorder();
     assert_eq!(b.tallies().counts.reorders, 1);
+    b.check_state().unwrap();
     // the same disks, by identity, bit for bit
     assert_eq!(b.positions(), p0);
     assert_eq!(b.velocities(), v0);
@@ -387,4 +388,29 @@ fn an_observed_run_is_the_run_and_its_records_are_its_events() {
         };
         cell_of.insert(r.disk, after);
     }
+}
+
+#[test]
+fn a_large_gas_stored_again_in_cell_order_stays_consistent_and_conserves_energy() {
+    // 16384 disks: the storage is renumbered every 20 collisions per disk
+    let (g, pos, vel) = lattice_gas(128, 17);
+    let mut s = Simulation::with_seed(g, &pos, &vel, 21);
+    let e0 = s.kinetic_energy();
+    let mut t = 0.0;
+    while s.tallies().counts.reorders < 3 {
+        t += 1.0;
+        s.advance_to(t).unwrap();
+    }
+    s.check_state().unwrap();
+    let c = s.tallies().counts;
+    assert!(
+        c.collisions >= 3 * REORDER_COLLISIONS_PER_DISK * 16384,
+        "{c:?}"
+    );
+    assert!(
+        (s.kinetic_energy() / e0 - 1.0).abs() < 1e-10,
+        "{} {e0}",
+        s.kinetic_energy()
+    );
+    assert!(s.min_pair_distance() > 2.0 * g.radius * (1.0 - 1e-9));
 }
