@@ -27,7 +27,10 @@
 //! sector's size with its halo, plus one reload of the sector's data per
 //! window, over the cost at N = 1089 (all measured in this process).
 //! Histories, comparisons and snapshots come on top. Passes are given as
-//! the mean over sectors and windows and the largest anywhere.
+//! the mean over sectors and windows and the largest anywhere. Last, the
+//! speed-up two threads can give over one: each pass of each window ends at
+//! a barrier, its sectors' work (re-runs from the first change) given out
+//! longest first to the less loaded thread; memory bandwidth left out.
 //!
 //! ```sh
 //! cargo run --release --example sector_study -- --n 102400 --sectors 5 --halo 0,2,4,8
@@ -105,9 +108,9 @@ fn main() {
     println!(
         "| disks per sector | halo, cells | events per disk per window | passes (mean, max) | \
          work, whole re-runs | work, re-runs from the first change | cross-sector writes per sector and window | \
-         region's ns per collision | reload per event | floor over N = 1089 |"
+         region's ns per collision | reload per event | floor over N = 1089 | 2 threads over 1 |"
     );
-    println!("| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
+    println!("| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |");
     for &m in &args.sectors {
         for &h in &args.halo {
             // the disks a sector holds with its halo, and what it costs
@@ -126,14 +129,15 @@ fn main() {
                 let per_collision = events.len() as f64 / collisions as f64;
                 let floor = s.work_partial * cost + reload_per_event * per_collision;
                 println!(
-                    "| {:.0} | {h} | {w} | {:.2}, {} | {:.2} | {:.2} | {:.1} | {cost:.0} | {reload_per_event:.0} ns | {:.2} |",
+                    "| {:.0} | {h} | {w} | {:.2}, {} | {:.2} | {:.2} | {:.1} | {cost:.0} | {reload_per_event:.0} ns | {:.2} | {:.2} |",
                     args.n as f64 / (m * m) as f64,
                     s.mean_passes,
                     s.max_passes,
                     s.work_whole,
                     s.work_partial,
                     s.cross_writes,
-                    floor / small
+                    floor / small,
+                    s.two_threads
                 );
             }
         }
@@ -233,6 +237,23 @@ struct Outcome {
     /// The same, pass p re-running from the first own event of level ≥ p.
     work_partial: f64,
     cross_writes: f64,
+    /// The work on one thread over the time two take, a barrier after each
+    /// pass of each window (sectors given out longest first).
+    two_threads: f64,
+}
+
+/// Time `threads` threads take for jobs of `work`, each job given to the
+/// least loaded thread, longest first.
+fn makespan(work: &mut [f64], threads: usize) -> f64 {
+    work.sort_by(|a, b| b.total_cmp(a));
+    let mut load = vec![0.0f64; threads];
+    for &w in work.iter() {
+        let least = (0..threads)
+            .min_by(|&a, &b| load[a].total_cmp(&load[b]))
+            .expect("a thread");
+        load[least] += w;
+    }
+    load.into_iter().fold(0.0, f64::max)
 }
 
 /// The passes and the work of `m × m` sectors with halos of `h` cells and
@@ -271,7 +292,7 @@ fn study(events: &[Event], k: usize, m: usize, h: usize, per_window: f64) -> Out
     // Per cell: the window of its last write and the level each computing
     // sector gave it.
     let mut written: Vec<(usize, Vec<(usize, u32)>)> = vec![(usize::MAX, Vec::new()); k * k];
-    let (mut whole, mut partial, mut own_total) = (0.0, 0.0, 0.0);
+    let (mut whole, mut partial, mut own_total, mut two_threads) = (0.0, 0.0, 0.0, 0.0);
     let (mut passes_sum, mut passes_n, mut max_passes, mut cross) = (0.0, 0usize, 0u32, 0usize);
     let mut e = 0;
     for w in 0..windows {
@@ -343,6 +364,9 @@ fn study(events: &[Event], k: usize, m: usize, h: usize, per_window: f64) -> Out
             }
             e += 1;
         }
+        // each pass's work per sector (re-runs from the first change), for
+        // the two-thread schedule
+        let mut pass_work: Vec<Vec<f64>> = Vec::new();
         for (s, levels) in own_levels.iter().enumerate() {
             let Some(&top) = levels.iter().max() else {
                 continue;
@@ -350,17 +374,35 @@ fn study(events: &[Event], k: usize, m: usize, h: usize, per_window: f64) -> Out
             let c = computed[s] as f64;
             whole += top as f64 * c;
             partial += c;
-            for p in 2..=top {
-                let first = levels.iter().position(|&l| l >= p).expect("a level ≥ p");
-                partial += (levels.len() - first) as f64 / levels.len() as f64 * c;
+            for p in 1..=top as usize {
+                let w = if p == 1 {
+                    c
+                } else {
+                    let first = levels
+                        .iter()
+                        .position(|&l| l as usize >= p)
+                        .expect("a level ≥ p");
+                    (levels.len() - first) as f64 / levels.len() as f64 * c
+                };
+                if p > 1 {
+                    partial += w;
+                }
+                if pass_work.len() < p {
+                    pass_work.push(Vec::new());
+                }
+                pass_work[p - 1].push(w);
             }
             own_total += levels.len() as f64;
             passes_sum += top as f64;
             passes_n += 1;
             max_passes = max_passes.max(top);
         }
+        for pass in &mut pass_work {
+            two_threads += makespan(pass, 2);
+        }
     }
     Outcome {
+        two_threads: partial / two_threads,
         mean_passes: passes_sum / passes_n as f64,
         max_passes,
         work_whole: whole / own_total,
