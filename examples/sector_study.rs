@@ -40,7 +40,8 @@ use clap::Parser;
 use granular_gas::experiment::run::{
     Progress, equilibrate_and_switch_on, initial_simulation, resolved,
 };
-use granular_gas::physics::engine::{EventKind, EventRecord};
+use granular_gas::physics::Simulation;
+use granular_gas::physics::engine::{EventKind, EventRecord, EventSink};
 use granular_gas::physics::{Params, Preset};
 
 #[derive(Parser)]
@@ -72,26 +73,11 @@ struct Event {
 
 fn main() {
     let args = Args::parse();
-    let params = resolved(&Params {
-        n: args.n,
-        ..Preset::find("elastic")
-            .expect("the elastic preset")
-            .params()
-    });
-    let (mut sim, _) = initial_simulation(&params).expect("a valid gas");
-    equilibrate_and_switch_on(&mut sim, &params, &mut |_: Progress| {}).expect("a start");
+    let mut sim = elastic_gas(args.n);
     let k = sim.cells_per_side();
-    let target = (args.collisions_per_disk * args.n as f64) as u64;
-    let first = sim.tallies().counts.collisions;
     let mut records: Vec<EventRecord> = Vec::new();
-    let mut step = 1e-4;
-    while sim.tallies().counts.collisions - first < target {
-        let t = sim.time() + step;
-        sim.advance_observed(t, &mut records)
-            .expect("an elastic gas runs");
-        step *= 1.5;
-    }
-    let collisions = sim.tallies().counts.collisions - first;
+    let target = (args.collisions_per_disk * args.n as f64) as u64;
+    let collisions = advance_collisions(&mut sim, target, &mut records);
     drop(sim);
     let events = to_events(&records, k);
     drop(records);
@@ -148,6 +134,21 @@ fn main() {
 /// disks (ν = 0.34, T = 1), ns: the fastest of three stretches of 10⁶
 /// collisions after 10⁵.
 fn ns_per_collision(n: usize) -> f64 {
+    let mut sim = elastic_gas(n);
+    let mut advance = |collisions: u64| {
+        let clock = std::time::Instant::now();
+        let done = advance_collisions(&mut sim, collisions, &mut ());
+        clock.elapsed().as_secs_f64() * 1e9 / done as f64
+    };
+    advance(100_000);
+    (0..3)
+        .map(|_| advance(1_000_000))
+        .fold(f64::INFINITY, f64::min)
+}
+
+/// The elastic gas of `n` disks (ν = 0.34, T = 1), equilibrated and
+/// switched on as `run` does.
+fn elastic_gas(n: usize) -> Simulation {
     let params = resolved(&Params {
         n,
         ..Preset::find("elastic")
@@ -156,21 +157,20 @@ fn ns_per_collision(n: usize) -> f64 {
     });
     let (mut sim, _) = initial_simulation(&params).expect("a valid gas");
     equilibrate_and_switch_on(&mut sim, &params, &mut |_: Progress| {}).expect("a start");
-    let mut advance = |collisions: u64| {
-        let first = sim.tallies().counts.collisions;
-        let clock = std::time::Instant::now();
-        let mut step = 1e-5;
-        while sim.tallies().counts.collisions - first < collisions {
-            let t = sim.time() + step;
-            sim.advance_to(t).expect("an elastic gas runs");
-            step *= 1.5;
-        }
-        clock.elapsed().as_secs_f64() * 1e9 / (sim.tallies().counts.collisions - first) as f64
-    };
-    advance(100_000);
-    (0..3)
-        .map(|_| advance(1_000_000))
-        .fold(f64::INFINITY, f64::min)
+    sim
+}
+
+/// Advances `sim` by at least `collisions` collisions (in stretches that
+/// grow by half each), telling `sink` of every event; how many it took.
+fn advance_collisions<S: EventSink>(sim: &mut Simulation, collisions: u64, sink: &mut S) -> u64 {
+    let first = sim.tallies().counts.collisions;
+    let mut step = 1e-4;
+    while sim.tallies().counts.collisions - first < collisions {
+        let t = sim.time() + step;
+        sim.advance_observed(t, sink).expect("an elastic gas runs");
+        step *= 1.5;
+    }
+    sim.tallies().counts.collisions - first
 }
 
 /// Time to bring a sector's data into the cache once, ns: a copy of the
